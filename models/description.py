@@ -1,7 +1,7 @@
 """A robot file's description (URDF or SDFormat), parsed into a plant.
 
 The description is read as it is installed, never from an edited copy, and
-given to Drake's ``Parser`` as text after three changes made in memory:
+given to Drake's ``Parser`` as text after these changes made in memory:
 
 - its ``<collision>`` elements are dropped: only zmpwalk's own soles touch
   the ground, and Drake refuses COLLADA (``.dae``) meshes, such as JVRC-1's,
@@ -13,7 +13,8 @@ given to Drake's ``Parser`` as text after three changes made in memory:
   (JVRC-1's fingers follow its thumbs): Drake turns them into coupler
   constraints, and a plant with constraints can't remove a joint to weld it;
 - the trunk CoM model error, if any, shifts the trunk link's inertial origin
-  (its central inertia unchanged).
+  (its central inertia unchanged);
+- a URDF's welded links are fused into their parents (``fused_links``).
 """
 
 import importlib
@@ -22,6 +23,7 @@ from pathlib import Path
 
 from pydrake.multibody.parsing import Parser
 
+from zmpwalk.models.fused_links import fuse_welded_links
 from zmpwalk.models.robot_file import SIDES, RobotFile
 
 
@@ -68,10 +70,12 @@ def package_folders(robot: RobotFile) -> dict:
     return folders
 
 
-def description_text(robot: RobotFile, com_offset=(0.0, 0.0, 0.0)):
-    """(text, format) of the description as zmpwalk parses it (module
-    docstring), with the trunk's CoM shifted by ``com_offset`` (m, in the
-    trunk link's frame).
+def description_text(robot: RobotFile, com_offset=(0.0, 0.0, 0.0), fuse=True):
+    """(text, format, fused joints) of the description as zmpwalk parses it
+    (module docstring), with the trunk's CoM shifted by ``com_offset`` (m, in
+    the trunk link's frame); ``fuse=False`` leaves the welded links apart.
+    The fused joints are the names of those welded at their posture and
+    fused away.
 
     Raises:
         RobotFileError: for a file that is not well-formed XML, of an unknown
@@ -101,7 +105,8 @@ def description_text(robot: RobotFile, com_offset=(0.0, 0.0, 0.0)):
                             parent.remove(child)
     if any(abs(v) > 0.0 for v in com_offset):
         _shift_com(robot, root, kind, com_offset)
-    return ET.tostring(root, encoding="unicode"), kind
+    fused = fuse_welded_links(root, robot) if fuse and kind == "urdf" else []
+    return ET.tostring(root, encoding="unicode"), kind, fused
 
 
 def _absolute_mesh(mesh, folder, kind):
@@ -141,15 +146,15 @@ def _shift_com(robot, root, kind, offset):
         origin.text = " ".join(repr(v) for v in pose)
 
 
-def ParseDescription(plant, robot: RobotFile, com_offset=(0.0, 0.0, 0.0)):
+def ParseDescription(plant, robot: RobotFile, com_offset=(0.0, 0.0, 0.0), fuse=True):
     """Adds ``robot``'s description to the unfinalized ``plant`` (module
-    docstring) and returns its model instance.
+    docstring) and returns (its model instance, the fused joints' names).
 
     Raises:
         RobotFileError: for a description Drake can't parse (the reason is
             Drake's message) or one with more than one model.
     """
-    text, kind = description_text(robot, com_offset)
+    text, kind, fused = description_text(robot, com_offset, fuse)
     parser = Parser(plant)
     for name, folder in package_folders(robot).items():
         parser.package_map().Add(name, str(folder))
@@ -159,4 +164,4 @@ def ParseDescription(plant, robot: RobotFile, com_offset=(0.0, 0.0, 0.0)):
         raise robot.error("description.file", e) from None
     if len(models) != 1:
         raise robot.error("description.file", f"holds {len(models)} models, not 1")
-    return models[0]
+    return models[0], fused

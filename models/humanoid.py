@@ -185,7 +185,9 @@ def _add_actuators(plant, joints, gains_kp, gains_kd):
     return actuators
 
 
-def AddHumanoid(plant, robot, com_offset=(0.0, 0.0), payload=0.0, add_ground=True):
+def AddHumanoid(
+    plant, robot, com_offset=(0.0, 0.0), payload=0.0, add_ground=True, fuse=True
+):
     """Adds the humanoid of ``robot`` (a RobotFile, a built-in name or a path)
     to an unfinalized ``plant`` and returns HumanoidHandles.
 
@@ -194,6 +196,7 @@ def AddHumanoid(plant, robot, com_offset=(0.0, 0.0), payload=0.0, add_ground=Tru
             trunk link's frame.
         payload: kg, a point mass welded at the (shifted) trunk CoM.
         add_ground: add the ground half-space.
+        fuse: fuse the description's welded links (``fused_links``).
 
     Visual and contact geometry are registered only if the plant has a
     SceneGraph. Call ConnectAnkleBushingSetpoint after Finalize
@@ -205,7 +208,7 @@ def AddHumanoid(plant, robot, com_offset=(0.0, 0.0), payload=0.0, add_ground=Tru
     """
     robot = load_robot_file(robot)
     offset = (float(com_offset[0]), float(com_offset[1]), 0.0)
-    instance = ParseDescription(plant, robot, offset)
+    instance, fused = ParseDescription(plant, robot, offset, fuse)
     bushing = plant.AddModelInstance(plant.GetModelInstanceName(instance) + "_ankle")
     base = _base(plant, robot, instance)
     leg_joints = _leg_joints(plant, robot, instance)
@@ -262,7 +265,7 @@ def AddHumanoid(plant, robot, com_offset=(0.0, 0.0), payload=0.0, add_ground=Tru
         leg_actuators=leg_actuators,
         held_joints=held,
         held_positions=held_q,
-        welded_joints=welded,
+        welded_joints=fused + welded,
         bushing_joints={s: feet[s].bushing_joints for s in SIDES},
         bushing_actuators=bushing_actuators,
         ft_sensor_joints={s: feet[s].ft_sensor_joint for s in SIDES},
@@ -376,10 +379,10 @@ def MakeHumanoidPlant(
     return HumanoidPlant(builder, plant, scene_graph, handles, setpoint, desired)
 
 
-def MakeKinematicHumanoid(robot):
+def MakeKinematicHumanoid(robot, fuse=True):
     """A finalized continuous plant of the nominal ``robot`` without geometry
     or ground, for kinematics and inverse dynamics: (plant, handles)."""
     plant = MultibodyPlant(0.0)
-    handles = AddHumanoid(plant, robot, add_ground=False)
+    handles = AddHumanoid(plant, robot, add_ground=False, fuse=fuse)
     plant.Finalize()
     return plant, handles

@@ -19,14 +19,14 @@ def test_jvrc1_loads_with_a_scene_graph():
     element and no mimic, keeps its visuals, and parses with a SceneGraph
     into 62.4 kg of bodies with no collision geometry."""
     robot = load_robot_file("jvrc1")
-    text, kind = description_text(robot)
+    text, kind, _ = description_text(robot)
     root = ET.fromstring(text)
     assert kind == "urdf"
     assert not list(root.iter("collision")) and not list(root.iter("mimic"))
     assert len(list(root.iter("visual"))) > 30
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(), builder)
-    instance = ParseDescription(plant, robot)
+    instance, _ = ParseDescription(plant, robot)
     plant.Finalize()
     inspector = scene_graph.model_inspector()
     assert inspector.num_geometries() == len(list(root.iter("visual")))
@@ -44,7 +44,7 @@ def test_trunk_com_offset_shifts_the_inertial_origin(tmp_path):
         from pydrake.multibody.plant import MultibodyPlant
 
         plant = MultibodyPlant(0.0)
-        instance = ParseDescription(plant, robot, offset)
+        instance, _ = ParseDescription(plant, robot, offset)
         plant.Finalize()
         body = plant.GetBodyByName("chest", instance)
         return body.default_spatial_inertia()
@@ -73,6 +73,6 @@ def test_relative_mesh_paths_become_absolute(tmp_path):
             "</geometry></visual>",
         )
     )
-    text, _ = description_text(load_robot_file(path))
+    text, _, _ = description_text(load_robot_file(path))
     names = [m.get("filename") for m in ET.fromstring(text).iter("mesh")]
     assert names == [str(tmp_path / "meshes" / "c.obj")]

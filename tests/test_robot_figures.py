@@ -33,12 +33,13 @@ def test_built_in_humanoid_figures():
 
 
 def test_jvrc1_figures_are_sums_over_its_bodies():
-    """JVRC-1's figures against direct sums over the plant in the walking
-    posture: the trunk mass is WAIST_R_S and everything hanging from it, l2
+    """JVRC-1's figures against direct sums over its unfused plant (a body
+    per link of the description) in the walking posture: the trunk mass is
+    WAIST_R_S and everything hanging from it, l2
     its CoM above the hip joints' origins, the pendulum length the CoM
     above the F/T frames (the compliance pivots), to 1e-9."""
     f = DeriveRobotFigures("jvrc1")
-    plant, handles = MakeKinematicHumanoid("jvrc1")
+    plant, handles = MakeKinematicHumanoid("jvrc1", fuse=False)
     context = plant.CreateDefaultContext()
     SetHumanoidPosture(plant, context, handles, f.q_legs, f.X_WPelvis)
     trunk = bodies_below(plant, handles.trunk)
