@@ -37,7 +37,8 @@ class HumanoidLoopOptions:
 
     Args:
         robot: the humanoid: a built-in robot file's name
-            (``models.robot_file.builtin_robots``) or a robot file's path.
+            (``models.robot_file.builtin_robots``) or a robot file's path; in
+            Python also a RobotFile (such options don't write as YAML).
         stabilizer: bool, master switch of Kaynov's stabilizer.
         zmp_control: bool, its ankle ZMP loop.
         attitude_control: bool, its hip attitude loop.

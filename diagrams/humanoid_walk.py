@@ -290,7 +290,7 @@ def simulate_humanoid_walk(
 def _options_metrics(scenario, options, design):
     estimator = options.attitude_estimator
     out = {
-        "robot": options.robot,
+        "robot": getattr(options.robot, "name", options.robot),
         "scenario": scenario.name,
         "com_height_m": float(scenario.com_height),
         "generator": options.generator,

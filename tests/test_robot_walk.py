@@ -11,12 +11,14 @@ import pytest
 from renamed_robot import write_renamed_robot
 
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, simulate_humanoid_walk
+from zmpwalk.models.robot_file import load_robot_file
 from zmpwalk.systems.planning.scenario import load_scenario
 
 
 @pytest.fixture(scope="module")
 def walk(tmp_path_factory):
-    robot = write_renamed_robot(tmp_path_factory.mktemp("renamed"))
+    # A RobotFile object, as a notebook would pass it.
+    robot = load_robot_file(write_renamed_robot(tmp_path_factory.mktemp("renamed")))
     scenario = dataclasses.replace(load_scenario("kaynov-ten-steps"), steps=3)
     options = HumanoidWalkOptions(robot=robot, record=False)
     return simulate_humanoid_walk(scenario, options)
@@ -25,8 +27,10 @@ def walk(tmp_path_factory):
 def test_renamed_robot_walks(walk):
     """Three 0.2 m steps (and the closing one) with the stabilizer, sensor
     noise and a 2 cm trunk CoM error: no fall, every step, 0.6 m within
-    5 cm, walking RMS ZMP error below 2 cm and trunk peaks below 1 deg."""
+    5 cm, walking RMS ZMP error below 2 cm and trunk peaks below 1 deg; the
+    metrics name the robot."""
     m = walk.metrics
+    assert m["robot"] == "renamed"
     assert not m["fell"]
     assert m["steps_completed"] == m["steps_planned"]
     assert m["distance_traveled_m"] == pytest.approx(0.6, abs=0.05)
