@@ -101,7 +101,7 @@ class BalanceOptions(HumanoidLoopOptions):
     ramp_time: float = 2.5
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=lambda: StabilizerParams(
-            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH
+            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH, support_bushings=2
         )
     )
 
@@ -235,6 +235,8 @@ def MakeHumanoidBalanceDiagram(
         ),
     )
     zmp_ref_port = zmp_ref.get_output_port()
+    # Standing on both feet: each carries half of the planned load.
+    shares = builder.AddNamedSystem("foot_shares", ConstantVectorSource([0.5, 0.5]))
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -242,6 +244,7 @@ def MakeHumanoidBalanceDiagram(
         COM_HEIGHT,
         zmp_ref_port,
         pattern.get_output_port(),
+        shares.get_output_port(),
         zmp_planned_port=planned.get_output_port(),
     )
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, {})

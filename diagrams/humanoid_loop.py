@@ -86,13 +86,15 @@ def AddHumanoidLoop(
     com_height,
     zmp_ref_port,
     desired_port,
+    foot_shares_port,
     imu_acceleration_port=None,
     zmp_planned_port=None,
 ) -> HumanoidLoop:
     """Adds the sensors and the stabilizer of ``options`` (as run:
     ``options_as_run``), the stabilizer designed for the CoM at
     ``com_height`` (m) and following ``zmp_ref_port``, and drives the motors
-    with ``desired_port`` plus the stabilizer's correction. The IMU's
+    with ``desired_port`` plus the stabilizer's correction, which the feet
+    share as ``foot_shares_port`` plans ([right, left], summing to 1). The IMU's
     planned acceleration, if given, is taken out of its accelerometer
     (``AddImuAttitudeEstimator``). The ZMP the pattern gives on its own is
     ``zmp_planned_port`` (``DecoupledStabilizer``), by default the
@@ -117,7 +119,9 @@ def AddHumanoidLoop(
             "stabilizer", DecoupledStabilizer(design, params)
         )
         planned = zmp_ref_port if zmp_planned_port is None else zmp_planned_port
-        _connect_stabilizer(builder, zmp, imu, zmp_ref_port, planned, stabilizer)
+        _connect_stabilizer(
+            builder, zmp, imu, (zmp_ref_port, planned, foot_shares_port), stabilizer
+        )
     target = plant.get_desired_state_input_port(robot.model_instance)
     if stabilizer is None:
         builder.Connect(desired_port, target)
@@ -136,13 +140,11 @@ def AddHumanoidLoop(
     )
 
 
-def _connect_stabilizer(builder, zmp, imu, zmp_ref_port, planned_port, stabilizer):
+def _connect_stabilizer(builder, zmp, imu, plan_ports, stabilizer):
+    zmp_ref_port, planned_port, foot_shares_port = plan_ports
     for output, input in (
         (zmp.get_zmp_measured_output_port(), stabilizer.get_zmp_measured_input_port()),
-        (
-            zmp.get_foot_normal_forces_output_port(),
-            stabilizer.get_foot_normal_forces_input_port(),
-        ),
+        (foot_shares_port, stabilizer.get_foot_shares_input_port()),
         (zmp_ref_port, stabilizer.get_zmp_ref_input_port()),
         (planned_port, stabilizer.get_zmp_planned_input_port()),
         (

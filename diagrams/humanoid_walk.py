@@ -164,15 +164,16 @@ def _AddWalkPattern(builder, scenario, options, q0, X_WPelvis0):
         )
     # The compliance feed-forward of the planned walk, added to the IK's angles.
     legs = [joint.position_start() for joint in ik.robot.leg_joints]
-    offset = pattern.joint_positions - pattern.motion.q[:, legs]
+    q_ik = pattern.motion.q[:, legs]
+    offset = np.hstack(
+        [
+            pattern.joint_positions - q_ik,
+            pattern.joint_velocities - np.gradient(q_ik, period, axis=0),
+        ]
+    )
     feedforward = builder.AddNamedSystem(
         "compliance_feedforward",
-        TrajectorySource(
-            PiecewisePolynomial.FirstOrderHold(
-                pattern.t,
-                np.hstack([offset, np.gradient(offset, period, axis=0)]).T,
-            )
-        ),
+        TrajectorySource(PiecewisePolynomial.FirstOrderHold(pattern.t, offset.T)),
     )
     joints = builder.AddNamedSystem("joint_pattern", Adder(2, N_JOINT_STATE))
     builder.Connect(ik_system.get_desired_state_output_port(), joints.get_input_port(0))
@@ -218,6 +219,12 @@ def MakeHumanoidWalkDiagram(
             PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.imu_acceleration.T)
         ),
     )
+    foot_shares = builder.AddNamedSystem(
+        "foot_shares_pattern",
+        TrajectorySource(
+            PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.foot_shares.T)
+        ),
+    )
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -225,6 +232,7 @@ def MakeHumanoidWalkDiagram(
         z_c,
         zmp_ref,
         desired_state,
+        foot_shares.get_output_port(),
         imu_acceleration.get_output_port(),
     )
     extra = {

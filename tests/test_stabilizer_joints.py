@@ -40,41 +40,37 @@ def _corrections(foot_share="proportional", bandwidth=OMEGA_A):
     return system, simulator
 
 
-def _run(simulator, system, command, forces, attitude, t):
+def _run(simulator, system, command, shares, attitude, t):
     """Fixes the inputs and advances to t; returns [delta q, delta v]."""
     context = simulator.get_mutable_context()
     system.get_ankle_command_input_port().FixValue(context, command)
-    system.get_foot_normal_forces_input_port().FixValue(context, forces)
+    system.get_foot_shares_input_port().FixValue(context, shares)
     system.get_trunk_roll_pitch_input_port().FixValue(context, attitude)
     simulator.AdvanceTo(t)
     return system.get_desired_state_correction_output_port().Eval(context)
 
 
-def _share_formula(foot_share, f_right, f_left):
-    """The shares (right, left) of the module's formulas, forces clipped at 0."""
-    f = np.maximum([f_right, f_left], 0.0)
-    total = f.sum()
+def _share_formula(foot_share, w_right, w_left):
+    """The ankles' shares (right, left) of the module's formulas for the
+    planned load shares w."""
+    w = np.array([w_right, w_left])
     if foot_share == "all":
         return np.ones(2)
-    w = f / total if total > 0 else np.zeros(2)
     return np.minimum(1.0, 2.0 * w) if foot_share == "full" else w
 
 
 @pytest.mark.parametrize("foot_share", ["proportional", "full", "all"])
-@pytest.mark.parametrize(
-    "forces", [(300.0, 100.0), (200.0, 200.0), (0.0, 400.0), (-50.0, 400.0), (0.0, 0.0)]
-)
-def test_feet_share_the_ankle_command_by_their_formulas(foot_share, forces):
-    """Each foot's ankle gets its share w of the command: delta ankle_pitch
-    = -w u_x, delta ankle_roll = +w u_y, with w = f / sum f (proportional),
-    min(1, 2 f / sum f) (full) or 1 (all), a negative force counting as 0 and
-    no load giving 0 (but 1 for all); the command saturates at
+@pytest.mark.parametrize("shares", [(0.75, 0.25), (0.5, 0.5), (0.0, 1.0), (1.0, 0.0)])
+def test_feet_share_the_ankle_command_by_their_formulas(foot_share, shares):
+    """Each foot's ankle gets its part of the command: delta ankle_pitch
+    = -a u_x, delta ankle_roll = +a u_y, with a = w, the planned share
+    (proportional), min(1, 2 w) (full) or 1 (all); the command saturates at
     +-ankle_limit (u_x = 0.3 rad here); the hips, off before the start, and
     the velocities are 0 (to 1e-15 rad)."""
     system, simulator = _corrections(foot_share)
     u_x, u_y = 0.3, -0.01
-    out = _run(simulator, system, [u_x, u_y], forces, [0.02, 0.02], 0.5)
-    w = _share_formula(foot_share, *forces)
+    out = _run(simulator, system, [u_x, u_y], shares, [0.02, 0.02], 0.5)
+    w = _share_formula(foot_share, *shares)
     expected = np.zeros(2 * N)
     for i, side in enumerate(SIDES):
         expected[JOINTS[side, "ankle_pitch"]] = -w[i] * ANKLE_LIMIT
@@ -90,17 +86,17 @@ def test_hips_ramp_at_the_attitude_bandwidth_from_the_start_time():
     stop at +-hip_limit. The ankles (no command) and the velocities stay 0."""
     system, simulator = _corrections()
     e = np.array([0.005, -0.008])
-    forces = [300.0, 300.0]
+    shares = [0.5, 0.5]
 
     def hips(out):
         return np.array(
             [[out[JOINTS[s, "hip_roll"]], out[JOINTS[s, "hip_pitch"]]] for s in SIDES]
         )
 
-    before = _run(simulator, system, [0.0, 0.0], forces, e, START - 0.01)
+    before = _run(simulator, system, [0.0, 0.0], shares, e, START - 0.01)
     np.testing.assert_array_equal(before, np.zeros(2 * N))
-    early = hips(_run(simulator, system, [0.0, 0.0], forces, e, START + 0.1))
-    late_out = _run(simulator, system, [0.0, 0.0], forces, e, START + 0.6)
+    early = hips(_run(simulator, system, [0.0, 0.0], shares, e, START + 0.1))
+    late_out = _run(simulator, system, [0.0, 0.0], shares, e, START + 0.6)
     late = hips(late_out)
     np.testing.assert_allclose(
         late - early, np.tile(OMEGA_A * e * 0.5, (2, 1)), atol=1e-12
@@ -112,7 +108,7 @@ def test_hips_ramp_at_the_attitude_bandwidth_from_the_start_time():
         assert late_out[JOINTS[side, "ankle_pitch"]] == 0.0
         assert late_out[JOINTS[side, "ankle_roll"]] == 0.0
     # |omega_a e| reaches hip_limit after 1 s (roll) and 0.625 s (pitch).
-    saturated = hips(_run(simulator, system, [0.0, 0.0], forces, e, START + 2.0))
+    saturated = hips(_run(simulator, system, [0.0, 0.0], shares, e, START + 2.0))
     np.testing.assert_array_equal(saturated, np.tile([HIP_LIMIT, -HIP_LIMIT], (2, 1)))
 
 
@@ -120,7 +116,7 @@ def test_no_attitude_bandwidth_leaves_the_hips_alone():
     """With omega_a = 0 (the attitude loop off) the hips get no correction
     whatever the trunk error."""
     system, simulator = _corrections(bandwidth=0.0)
-    out = _run(simulator, system, [0.0, 0.0], [300.0, 300.0], [0.05, 0.05], START + 1.0)
+    out = _run(simulator, system, [0.0, 0.0], [0.5, 0.5], [0.05, 0.05], START + 1.0)
     np.testing.assert_array_equal(out, np.zeros(2 * N))
 
 

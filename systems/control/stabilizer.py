@@ -68,6 +68,10 @@ class StabilizerParams:
     hip_limit: rad, each hip correction saturates here.
     foot_share: how the feet share the ankle command
         (``stabilizer_joints.FOOT_SHARES``).
+    support_bushings: the ankle bushings the designed pendulum stands on,
+        in parallel: 1 to walk (the single support the loop must hold), 2
+        to stand on both feet, where with ``full`` shares the same ankle
+        angle meets twice the stiffness.
     """
 
     period: float = 0.005
@@ -83,7 +87,8 @@ class StabilizerParams:
     attitude_start_time: float = 1.0
     ankle_limit: float = 0.15
     hip_limit: float = 0.15
-    foot_share: str = "proportional"
+    foot_share: str = "full"
+    support_bushings: int = 1
 
 
 @dataclasses.dataclass
@@ -141,11 +146,12 @@ def DesignDecoupledStabilizer(params=None, humanoid_params=None, com_height=0.81
     ``humanoid_params`` is None) with its CoM at ``com_height`` (m)."""
     params = params or StabilizerParams()
     pendulum = HumanoidPendulumFigures(humanoid_params, com_height)
+    n = params.support_bushings
     linearization = LinearizeCompliantAnkle(
         pendulum["mass"],
         pendulum["length"],
-        pendulum["stiffness"],
-        damping=pendulum["damping"],
+        n * pendulum["stiffness"],
+        damping=n * pendulum["damping"],
         foot_mass=pendulum["foot_mass"],
     )
     zmp_loop = DesignAnkleZmpLoop(
@@ -182,7 +188,7 @@ class DecoupledStabilizer(Diagram):
         - zmp_measured
         - zmp_ref
         - zmp_planned
-        - foot_normal_forces
+        - foot_shares
         - trunk_roll_pitch
         output_ports:
         - desired_state_correction
@@ -192,8 +198,9 @@ class DecoupledStabilizer(Diagram):
     ZMP the pattern's motion gives on its own; the loop acts on deviations
     from it (in a walk it is zmp_ref: the pattern realizes its reference;
     standing in a fixed posture it is the posture's ZMP, so a change of
-    zmp_ref is for the loop to make). foot_normal_forces: [right,
-    left] (N). trunk_roll_pitch: [roll, pitch] of the trunk (rad), the IMU
+    zmp_ref is for the loop to make). foot_shares: [right, left], the
+    feet's planned shares of the load (``StabilizerJointCorrections``).
+    trunk_roll_pitch: [roll, pitch] of the trunk (rad), the IMU
     estimate. desired_state_correction: [delta q (12), delta v (12)] in
     LEG_JOINT_NAMES order (rad, rad/s), to add to the pattern's desired
     state. ankle_command: [u_x, u_y], the ZMP loop's lean commands (rad)
@@ -255,9 +262,7 @@ class DecoupledStabilizer(Diagram):
                 "no_ankle_command", ConstantVectorSource(np.zeros(2))
             ).get_output_port()
         builder.Connect(command, corrections.get_ankle_command_input_port())
-        builder.ExportInput(
-            corrections.get_foot_normal_forces_input_port(), "foot_normal_forces"
-        )
+        builder.ExportInput(corrections.get_foot_shares_input_port(), "foot_shares")
         builder.ExportInput(
             corrections.get_trunk_roll_pitch_input_port(), "trunk_roll_pitch"
         )
@@ -278,8 +283,8 @@ class DecoupledStabilizer(Diagram):
     def get_zmp_planned_input_port(self):
         return self.GetInputPort("zmp_planned")
 
-    def get_foot_normal_forces_input_port(self):
-        return self.GetInputPort("foot_normal_forces")
+    def get_foot_shares_input_port(self):
+        return self.GetInputPort("foot_shares")
 
     def get_trunk_roll_pitch_input_port(self):
         return self.GetInputPort("trunk_roll_pitch")

@@ -84,6 +84,9 @@ class WalkingPattern:
             touchdown).
         imu_acceleration: (M, 3) the planned acceleration of the IMU frame
             (m/s^2, world axes); None for a robot without one (planar10).
+        foot_shares: (M, 2) each foot's planned share of the ground wrench,
+            [right, left], summing to 1 (``FootLoadShares``); None if not
+            computed.
     """
 
     schedule: ContactSchedule
@@ -98,6 +101,7 @@ class WalkingPattern:
     joint_velocities: np.ndarray
     window: np.ndarray
     imu_acceleration: np.ndarray | None = None
+    foot_shares: np.ndarray | None = None
 
     @property
     def t(self) -> np.ndarray:
@@ -129,6 +133,7 @@ class WalkingPattern:
         joint_states,
         window,
         imu_acceleration=None,
+        foot_shares=None,
     ) -> "WalkingPattern":
         """The pattern of a multibody correction's result (its pattern,
         motion, ZMP and error history), with the joint references
@@ -146,6 +151,7 @@ class WalkingPattern:
             joint_velocities=joint_states[1],
             window=window,
             imu_acceleration=imu_acceleration,
+            foot_shares=foot_shares,
         )
 
     def JointStateTrajectory(self, time_offset=0.0) -> PiecewisePolynomial:
@@ -204,14 +210,21 @@ def PlanWalkingPattern(
     motion = corrected.motion
     legs = [joint.position_start() for joint in ik.robot.leg_joints]
     q = motion.q[:, legs].copy()
+    shares = FootLoadShares(reference.schedule, t, corrected.zmp_multibody)
     if options.compensate_compliance:
-        shares = FootLoadShares(reference.schedule, t, corrected.zmp_multibody)
         torques = CalcFeedforwardTorques(
             ik.plant, ik.robot, motion, corrected.wrench, shares
         )
         q += DeflectionCompensation(
             ik.robot, torques, robot_params.joint_kp, robot_params.ankle_stiffness
         )
+    # v_d is the rate of the whole reference, the PD sag offset tau / k_p
+    # included, though the joint does not move by it: its rate adds
+    # k_d d(tau / k_p)/dt to the motor torque, a lead of k_d / k_p = 10 ms
+    # on the feed-forward. Measured on kaynov-ten-steps, walking RMS ZMP
+    # error: 4.7 mm open loop (nominal, no noise) and 1.40 cm with the
+    # stabilizer, against 5.2 mm and 1.60 cm with the bushings' rate alone.
+    v = np.gradient(q, dt, axis=0)
     context = ik.plant.CreateDefaultContext()
     p_WImu = np.empty((len(t), 3))
     for k, q_k in enumerate(motion.q):
@@ -223,7 +236,8 @@ def PlanWalkingPattern(
         corrected,
         com_height,
         feet,
-        (q, np.gradient(q, dt, axis=0)),
+        (q, v),
         window,
         imu_acceleration,
+        np.column_stack([shares["right"], shares["left"]]),
     )
