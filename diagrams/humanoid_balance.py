@@ -100,7 +100,7 @@ class BalanceOptions(HumanoidLoopOptions):
     ramp_time: float = 2.5
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=lambda: StabilizerParams(
-            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH
+            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH, support_bushings=2
         )
     )
 
@@ -246,6 +246,8 @@ def MakeHumanoidBalanceDiagram(
         ),
     )
     zmp_ref_port = zmp_ref.get_output_port()
+    # Standing on both feet: each carries half of the planned load.
+    shares = builder.AddNamedSystem("foot_shares", ConstantVectorSource([0.5, 0.5]))
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -253,6 +255,7 @@ def MakeHumanoidBalanceDiagram(
         figures,
         zmp_ref_port,
         pattern.get_output_port(),
+        shares.get_output_port(),
         zmp_planned_port=planned.get_output_port(),
     )
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, {})
