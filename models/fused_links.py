@@ -55,10 +55,8 @@ def _set_origin(element, X: RigidTransform):
 def _weld_transform(joint, q) -> RigidTransform:
     """X_PC of ``joint`` held at ``q`` (rad or m): its origin, then the
     motion about (along) its axis."""
-    axis = _floats(
-        joint.find("axis").get("xyz") if joint.find("axis") is not None else None,
-        "1 0 0",
-    )
+    element = joint.find("axis")
+    axis = _floats(None if element is None else element.get("xyz"), "1 0 0")
     axis = axis / np.linalg.norm(axis)
     if joint.get("type") == "prismatic":
         motion = RigidTransform(q * axis)
