@@ -33,8 +33,8 @@ from pydrake.multibody.plant import (
 from pydrake.multibody.tree import (
     PdControllerGains,
     QuaternionFloatingJoint,
+    RotationalInertia,
     SpatialInertia,
-    UnitInertia,
     WeldJoint,
 )
 from pydrake.systems.framework import DiagramBuilder
@@ -248,7 +248,9 @@ def AddHumanoid(
             bushing_actuators += _add_actuators(plant, [joint], k, d)
     if payload > 0.0:
         p_TCom = trunk.default_com()
-        point = SpatialInertia(payload, p_TCom, UnitInertia(0.0, 0.0, 0.0))
+        point = SpatialInertia.MakeFromCentralInertia(
+            payload, p_TCom, RotationalInertia(0.0, 0.0, 0.0)
+        )
         body = plant.AddRigidBody("payload", instance, point)
         plant.WeldFrames(trunk.body_frame(), body.body_frame())
     if add_ground:

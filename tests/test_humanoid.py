@@ -236,3 +236,31 @@ def test_posture_held_joints_get_their_posture():
     waist = [j.name() for j in handles.held_joints].index("WAIST_P")
     assert desired[12 + waist] == 0.13
     np.testing.assert_array_equal(desired[n + 12 :], 0.0)
+
+
+@pytest.mark.parametrize("robot", ["humanoid", "jvrc1"])
+def test_payload_is_a_point_mass_at_the_trunk_com(robot):
+    """A 5 kg payload adds 5 kg at the (shifted) trunk CoM: the plant's
+    total mass grows by it and its CoM moves to the mass-weighted mean of
+    the bare robot's CoM and the trunk CoM (closed form, 1e-12)."""
+    payload, offset = 5.0, (0.01, -0.02)
+    bare = MakeHumanoidPlant(robot, com_offset=offset)
+    loaded = MakeHumanoidPlant(robot, com_offset=offset, payload=payload)
+    figures = []
+    for parts in (bare, loaded):
+        plant = parts.plant
+        context = plant.CreateDefaultContext()
+        trunk = parts.robot.trunk
+        p_WTcom = trunk.EvalPoseInWorld(context).multiply(trunk.default_com())
+        figures.append(
+            (
+                plant.CalcTotalMass(context),
+                plant.CalcCenterOfMassPositionInWorld(context),
+                p_WTcom,
+            )
+        )
+    (m0, c0, p_trunk), (m1, c1, _) = figures
+    assert m1 == pytest.approx(m0 + payload, abs=1e-12)
+    np.testing.assert_allclose(
+        c1, (m0 * c0 + payload * p_trunk) / (m0 + payload), rtol=0, atol=1e-12
+    )
