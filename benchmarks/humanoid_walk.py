@@ -2,10 +2,11 @@
 of ``humanoid_walk.yaml`` beside this file, and the robustness margins,
 printed as markdown tables.
 
-    python benchmarks/humanoid_walk.py [--quick] [--robot ROBOT]
+    python benchmarks/humanoid_walk.py [--quick] [--robot ROBOT] [--offset-high M]
 
 ``--robot`` runs them all on another humanoid (a built-in robot file's name,
-e.g. jvrc1, or a robot file's path).
+e.g. jvrc1, or a robot file's path). ``--offset-high`` is the top of the
+CoM offset's search (0.12 m; JVRC-1's 10 kg chest survives more).
 
 Margins: the largest forward trunk CoM offset and the largest trunk payload
 (with the default 2 cm offset removed) that the 10-step walk survives (no
@@ -80,6 +81,9 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer bisections")
     parser.add_argument("--robot", default="humanoid", help="the humanoid's robot file")
+    parser.add_argument(
+        "--offset-high", type=float, default=0.12, help="m, the CoM offset's search top"
+    )
     args = parser.parse_args()
     iterations = 2 if args.quick else 4
     pool = multiprocessing.Pool(2)
@@ -142,7 +146,7 @@ def main():
             lambda stab: (
                 lambda v: dict(robot=robot, stabilizer=stab, com_offset=(v, 0.0))
             ),
-            0.12,
+            args.offset_high,
         ),
         (
             "trunk payload (kg), no offset",
