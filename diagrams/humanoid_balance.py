@@ -62,6 +62,14 @@ EXCITED_JOINT = {"ankle": "ankle_pitch", "hip": "hip_pitch", "zmp-step": None}
 # walk's 20 rad/s: in single support a faster loop turns the hips against
 # the compliant ankle and rocks the leg (``StabilizerParams``).
 STANDING_ATTITUDE_BANDWIDTH = 320.0
+# The standing ZMP loop is designed on both ankle bushings in parallel (the
+# stiffness the ``full`` shares meet), and follows a reference change faster
+# than the walk's, whose reference is the plan (1/rad^2, against the ZMP
+# weight's 100/m^2). A 3 cm ZMP step, measured (noise off): within 3 mm
+# after 0.38 s, undershoot 5.4 cm, margin 6.6 cm; with the walk's 100,
+# 1.02 s and 8.8 cm; designed on one bushing, 0.82 s, 12 cm and a margin of
+# 0.1 mm, the ZMP at the heel.
+STANDING_REFERENCE_LEAN_WEIGHT = 10.0
 
 
 @dataclasses.dataclass
@@ -101,7 +109,9 @@ class BalanceOptions(HumanoidLoopOptions):
     ramp_time: float = 2.5
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=lambda: StabilizerParams(
-            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH, support_bushings=2
+            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH,
+            reference_lean_weight=STANDING_REFERENCE_LEAN_WEIGHT,
+            support_bushings=2,
         )
     )
 

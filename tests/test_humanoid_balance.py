@@ -156,14 +156,12 @@ def test_zmp_step_moves_the_measured_zmp_to_the_reference():
     """A 3 cm forward step of the reference ZMP while standing (noise off,
     the ZMP loop only), held 3 s: the reference steps at the excitation's
     start (0 before, 3 cm from it on, y at 0; exactly); the measured ZMP
-    first moves back (the zeros' undershoot, > 2 cm: 8.6 cm measured, the
-    single-support linear model's 5.1 cm) with the ZMP kept inside the
-    support polygon, then ends within 1 cm of the step (mean of the last
-    0.5 s, measured 22.8 mm: the loop takes the ZMP to ~2.2 cm within 0.5 s,
-    and the rest of the way only at the pace of the offset estimate, tens of
-    seconds; with noise the mean is 22.0-22.2 mm over three seeds). The
-    metrics report the step's figures and the loop's linear-model figures
-    as run (no step frequency while standing)."""
+    first moves back (the zeros' undershoot, > 2 cm: 5.4 cm measured), with
+    the ZMP kept inside the support polygon (6.6 cm measured), then stays
+    within 3 mm of the step from <= 0.5 s after it (0.38 s measured) and
+    ends there (mean of the last 0.5 s). The metrics report the step's
+    figures and the loop's linear-model figures as run (no step frequency
+    while standing)."""
     options = BalanceOptions(
         excite="zmp-step",
         amplitude_m=0.03,
@@ -200,7 +198,8 @@ def test_zmp_step_moves_the_measured_zmp_to_the_reference():
     )
     assert m["zmp_step_undershoot_m"] > 0.02
     assert m["min_support_margin_standing_m"] > 0.0
-    assert abs(final - 0.03) < 0.01
+    assert m["zmp_step_settle_time_s"] <= 0.5
+    assert abs(final - 0.03) < 0.003
     params = result.options.stabilizer_params  # as run
     design = DesignDecoupledStabilizer(params, HumanoidParams(), COM_HEIGHT)
     for name, value in ZmpLoopFigures(design.zmp_loop).items():
