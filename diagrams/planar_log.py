@@ -65,6 +65,19 @@ def _rms(values) -> float | None:
     return float(np.sqrt(np.mean(values**2))) if values.size else None
 
 
+def joint_errors(h, t, state) -> np.ndarray:
+    """(len(t), 6) rad, each leg joint's angle less the planned motion's (the
+    IK's, without the implicit PD's sag offset), linear between samples."""
+    legs = [joint.position_start() for joint in h.robot.leg_joints]
+    planned = h.pattern.motion.q[:, legs]
+    return np.column_stack(
+        [
+            state[:, i] - np.interp(t, h.pattern.t, planned[:, j])
+            for j, i in enumerate(legs)
+        ]
+    )
+
+
 def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
     (PlanarWalkHandles): ``logs`` name -> VectorLog, the fall detector, the
@@ -86,6 +99,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
     margin = np.where(
         valid, support_interval_margin(zmp, support[:, 0], support[:, 1]), np.nan
     )
+    errors = joint_errors(h, t, state)
     columns = {
         "t": t,
         "com_x": com[:, 0],
@@ -112,6 +126,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
             f"torque_{name}": torque
             for name, torque in zip(JOINT_NAMES, logs["joint_torque"].data())
         },
+        **{f"joint_error_{name}": error for name, error in zip(JOINT_NAMES, errors.T)},
         "phase": [PHASE_NAMES[c] for c in phase_codes],
     }
     fell = detector.fall_time is not None
@@ -128,6 +143,16 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         "scenario": scenario.name,
         "robot": "planar10",
         "planner": planner,
+        "servo": h.options.servo,
+        "nominal_inertia": None
+        if h.options.servo == "pd"
+        else h.options.nominal_inertia,
+        "nominal_inertia_kgm2": None
+        if h.nominal_inertia is None
+        else [float(J) for J in h.nominal_inertia],
+        "payload_kg": float(h.options.payload),
+        "knee_disturbance_nm": float(h.options.knee_disturbance.torque),
+        "knee_disturbance_start_s": h.disturbance_start,
         "fell": fell,
         "fall_time": detector.fall_time,
         "steps_planned": len(singles),
@@ -147,6 +172,8 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         "multibody_zmp_rms_error_uncorrected_m": h.pattern.uncorrected_rms_error,
         "final_com_speed_mps": float(abs(com_v[-1, 0])),
         "peak_joint_torque_nm": float(np.abs(logs["joint_torque"].data()).max()),
+        "rms_joint_error_rad": _rms(errors),
+        "max_joint_error_rad": float(np.abs(errors).max()) if errors.size else None,
         "simulated_s": simulated,
         "realtime_factor": simulated / wall,
     }

@@ -1,7 +1,9 @@
 """The sagittal walk of planar10: scenario -> planner -> pattern planned
 whole (``planar_pattern``: the waist corrected for the multibody robot, the
-joint references with the PD sag feed-forward) -> joint servos -> plant ->
-ZMP from the ankle F/T welds, and from the contact results as ground truth.
+joint references, with the PD sag feed-forward for the implicit PD) ->
+joint servos (``joint_servo``: Shibuya's PD + disturbance observer on the
+geared joints by default) -> plant -> ZMP from the ankle F/T welds, and from
+the contact results as ground truth.
 
 Every sagittal planner here is a closed form or a pattern generated before
 the walk (``sagittal_planner``), so nothing in the chain from the plan to
@@ -15,6 +17,7 @@ options (``planar_log``).
 
 import dataclasses
 
+import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
@@ -25,7 +28,21 @@ from pydrake.trajectories import PiecewisePolynomial
 from zmpwalk.diagrams.planar_log import planar_feet, planar_walk_result
 from zmpwalk.diagrams.replay import replay_recorder
 from zmpwalk.diagrams.walk_result import FallDetector, WalkResult, simulate_recorded
-from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
+from zmpwalk.models.planar10 import JOINT_NAMES, SOLE, MakePlanar10Plant
+from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
+from zmpwalk.systems.control.joint_inertia import WalkJointInertiaRange
+from zmpwalk.systems.control.joint_servo import (
+    DEFAULT_SERVO,
+    SERVO_KINDS,
+    TABLE_II_CUTOFF,
+    ActuatorGainsFor,
+    AddJointServo,
+    JointControl,
+)
+from zmpwalk.systems.control.varying_inertia_servo import (
+    MassMatrixDiagonal,
+    VaryingInertiaServo,
+)
 from zmpwalk.systems.kinematics.planar_ik_batch import PlanarWaistIk
 from zmpwalk.systems.pattern.planar_pattern import (
     PlanarPatternOptions,
@@ -33,6 +50,7 @@ from zmpwalk.systems.pattern.planar_pattern import (
 )
 from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan, SagittalPlan
 from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
+from zmpwalk.systems.planning.contact_schedule import SINGLE
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
@@ -40,6 +58,21 @@ from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 CONTROL_PERIOD = 5e-3  # s, the pattern's samples; the log has one row per period.
 FALL_HEIGHT = 0.3  # m, waist below this is a fall.
 FALL_TILT = 0.6  # rad, trunk pitch beyond this is a fall.
+NOMINAL_INERTIAS = ("constant", "mass-matrix")
+
+
+@dataclasses.dataclass
+class KneeDisturbance:
+    """A torque step on the stance knee, from the middle of a single support
+    to the end of the walk (it follows the joint, not the stance).
+
+    Args:
+        torque: N m, about the knee's axis (0: none).
+        step: which single support (0 the first).
+    """
+
+    torque: float = 0.0
+    step: int = 1
 
 
 @dataclasses.dataclass
@@ -53,6 +86,19 @@ class PlanarWalkOptions:
             PD sag feed-forward, swing clearance). With no corrections the
             waist is on the planned CoG, as Shibuya Sec. V sets the LIPM/LPM
             CoG at the waist.
+        servo: the joint servo (``joint_servo.SERVO_KINDS``): ``pd-dob``
+            Shibuya's PD + disturbance observer at Table II, ``pd-no-dob`` the same
+            PD without the observer, ``pd`` Drake's implicit PD
+            with Table II's numbers as torque gains (and the sag
+            feed-forward in the references).
+        nominal_inertia: the servo's J_n (``pd-dob``, ``pd-no-dob``):
+            ``constant``, per joint the geometric mean of the inertia range
+            the planned walk visits (``joint_inertia``), or ``mass-matrix``,
+            the diagonal of the mass matrix at every step
+            (``varying_inertia_servo``).
+        payload: kg, a point mass on the trunk of the simulated robot (the
+            pattern is planned without it).
+        knee_disturbance: KneeDisturbance.
         record: bool, record the Meshcat replay.
         quiet: bool, no progress line.
         plant: MultibodyPlantConfig of the discrete plant: MakePlanar10Plant
@@ -64,6 +110,12 @@ class PlanarWalkOptions:
     planner: str = "lpm"
     pattern: PlanarPatternOptions = dataclasses.field(
         default_factory=PlanarPatternOptions
+    )
+    servo: str = DEFAULT_SERVO
+    nominal_inertia: str = "constant"
+    payload: float = 0.0
+    knee_disturbance: KneeDisturbance = dataclasses.field(
+        default_factory=KneeDisturbance
     )
     record: bool = True
     quiet: bool = True
@@ -88,6 +140,9 @@ class PlanarWalkHandles:
     logs: dict
     visualizer: MeshcatVisualizer | None
     options: PlanarWalkOptions
+    control: JointControl
+    nominal_inertia: np.ndarray | None = None
+    disturbance_start: float | None = None
 
 
 def MakePlanarWalkDiagram(
@@ -98,25 +153,33 @@ def MakePlanarWalkDiagram(
     """Builds the walk of planar10 on ``scenario`` with the planner of
     ``options``, shown in ``meshcat`` if given.
 
-    The joints follow the planned references with Drake's implicit PD
-    actuators (the paper's PD + DOB is unstable on this model:
-    ``systems/control/joint_servo.py``).
+    The joints follow the planned references with ``options.servo``.
 
     Raises:
         ScenarioError: for a scenario with lateral feet (``require_sagittal``).
+        ValueError: for an unknown servo or nominal inertia.
     """
     require_sagittal(scenario)
     options = options or PlanarWalkOptions()
+    if options.servo not in SERVO_KINDS:
+        raise ValueError(f"servo must be one of {SERVO_KINDS}, got '{options.servo}'")
+    if options.nominal_inertia not in NOMINAL_INERTIAS:
+        raise ValueError(
+            f"nominal_inertia must be one of {NOMINAL_INERTIAS}, "
+            f"got '{options.nominal_inertia}'"
+        )
     builder = DiagramBuilder()
     _, plant, scene_graph, robot = MakePlanar10Plant(
         options.plant.time_step,
         builder=builder,
+        gains=ActuatorGainsFor(options.servo),
+        payload=options.payload,
         discrete_contact_approximation=options.plant.discrete_contact_approximation,
     )
     plan = MakeSagittalPlan(scenario, options.planner, SOLE)
-    # The nominal model the pattern is planned on: planar10 alone, the same
-    # PD gains.
+    # The nominal model the pattern is planned on: planar10 alone, its drives.
     _, nominal, _, nominal_robot = MakePlanar10Plant(add_ground=False)
+    implicit = options.servo == "pd"
     pattern = PlanPlanarPattern(
         plan,
         CONTROL_PERIOD,
@@ -124,15 +187,23 @@ def MakePlanarWalkDiagram(
         PlanarWaistIk(nominal, nominal_robot),
         options.pattern,
         scenario.gravity,
+        joint_stiffness=TABLE_II_GAINS.p if implicit else None,
     )
     source = builder.AddNamedSystem("planner", plan.system)
     joints = builder.AddNamedSystem(
         "joint_pattern", TrajectorySource(pattern.JointStateTrajectory())
     )
-    builder.Connect(
-        joints.get_output_port(),
-        plant.get_desired_state_input_port(robot.model_instance),
-    )
+    J_n = None
+    if implicit:
+        control = AddJointServo(builder, plant, robot.model_instance, options.servo)
+    else:
+        if options.nominal_inertia == "constant":
+            J_n = WalkJointInertiaRange(
+                nominal, nominal_robot, pattern.t, pattern.motion.q, plan.schedule
+            ).centred()
+        control = _AddServo(builder, plant, robot, options, J_n)
+    builder.Connect(joints.get_output_port(), control.desired_state_input)
+    start = _AddKneeDisturbance(builder, plant, robot, plan, options.knee_disturbance)
     zmp_multibody = builder.AddNamedSystem(
         "zmp_multibody_pattern",
         TrajectorySource(
@@ -178,8 +249,69 @@ def MakePlanarWalkDiagram(
     diagram = builder.Build()
     diagram.set_name(f"planar_walk_{scenario.name}_{options.planner}")
     return PlanarWalkHandles(
-        diagram, plant, robot, plan, pattern, logs, visualizer, options
+        diagram,
+        plant,
+        robot,
+        plan,
+        pattern,
+        logs,
+        visualizer,
+        options,
+        control,
+        J_n,
+        start,
     )
+
+
+def _AddServo(builder, plant, robot, options, J_n) -> JointControl:
+    """The ``pd-dob`` or ``pd-no-dob`` servo with the constant nominal inertia J_n
+    (kg m^2), or with the mass-matrix diagonal if J_n is None."""
+    if J_n is not None:
+        return AddJointServo(
+            builder, plant, robot.model_instance, options.servo, nominal_inertia=J_n
+        )
+    cutoff = TABLE_II_CUTOFF if options.servo == "pd-dob" else 0.0
+    servo = VaryingInertiaServo(
+        len(robot.leg_joints), cutoff=cutoff, time_step=plant.time_step()
+    )
+    control = AddJointServo(
+        builder, plant, robot.model_instance, options.servo, servo=servo
+    )
+    diagonal = builder.AddNamedSystem(
+        "joint_inertia", MassMatrixDiagonal(plant, robot.leg_joints)
+    )
+    builder.Connect(plant.get_state_output_port(), diagonal.get_input_port())
+    builder.Connect(
+        diagonal.get_joint_inertia_output_port(),
+        servo.get_nominal_inertia_input_port(),
+    )
+    return control
+
+
+def _AddKneeDisturbance(builder, plant, robot, plan, disturbance) -> float | None:
+    """Applies ``disturbance`` (KneeDisturbance) to the stance knee of its
+    single support as a generalized force; returns its start (s) or None."""
+    if disturbance.torque == 0.0:
+        return None
+    singles = [phase for phase in plan.schedule.phases if phase.kind == SINGLE]
+    phase = singles[disturbance.step]
+    start = 0.5 * (phase.t_start + phase.t_end)
+    stance = "right" if phase.swing == "left" else "left"
+    knee = robot.leg_joints[JOINT_NAMES.index(f"{stance}_knee")]
+    force = np.zeros((plant.num_velocities(), 2))
+    force[knee.velocity_start(), 1] = disturbance.torque
+    step = builder.AddNamedSystem(
+        "knee_disturbance",
+        TrajectorySource(
+            PiecewisePolynomial.ZeroOrderHold(
+                [0.0, start, plan.duration + 1.0], np.hstack([force, force[:, 1:]])
+            )
+        ),
+    )
+    builder.Connect(
+        step.get_output_port(), plant.get_applied_generalized_force_input_port()
+    )
+    return start
 
 
 def simulate_planar_walk(
@@ -200,8 +332,14 @@ def simulate_planar_walk(
     simulator = Simulator(h.diagram)
     context = simulator.get_mutable_context()
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
-    # Start in the planned posture of t = 0, at rest.
+    # Start in the planned posture of t = 0, at rest, the DOB estimating the
+    # torques that hold it.
     h.plant.SetPositions(plant_context, h.pattern.motion.q[0])
+    if h.control.servo is not None and h.options.servo == "pd-dob":
+        servo_context = h.control.servo.GetMyMutableContextFromRoot(context)
+        h.control.servo.SetDisturbanceEstimate(
+            servo_context, h.pattern.joint_torques[0]
+        )
     simulator.Initialize()
     base = h.robot.floating_joint.position_start()
 

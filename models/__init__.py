@@ -36,10 +36,11 @@ from zmpwalk.models.planar10 import (
     AddPlanar10,
     MakePlanar10Plant,
     Planar10,
-    Planar10Contact,
     Planar10Posture,
     SetPlanar10Posture,
 )
+from zmpwalk.models.planar10_actuators import Planar10Drive
+from zmpwalk.models.planar10_contact import Planar10Contact
 
 __all__ = [
     "GRAVITY",
@@ -57,6 +58,7 @@ __all__ = [
     "MakePlanar10Plant",
     "Planar10",
     "Planar10Contact",
+    "Planar10Drive",
     "Planar10Posture",
     "SetHumanoidPosture",
     "SetPlanar10Posture",

@@ -3,8 +3,9 @@
 The links, masses and CoG offsets live in ``planar10.sdf`` beside this module.
 The file's header says how Table I was read: one waist and one ankle link per
 leg (38.4 kg in total), and the foot's 0.12 m as the ankle height. This module
-adds what a file cannot hold: the planar floating base, the PD actuator gains
-and the contact material. It also gives the analytic standing posture.
+adds what a file cannot hold: the planar floating base, the geared drives and
+PD gains of the actuators (``planar10_actuators``), a trunk payload and the
+contact material. It also gives the analytic standing posture.
 
 Conventions (all SI units: m, rad, kg, N):
 - The base is a ``PlanarJoint`` whose positions are [x, z, pitch] of the waist
@@ -20,20 +21,12 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.geometry import (
-    AddContactMaterial,
-    Box,
-    CollisionFilterDeclaration,
-    GeometrySet,
-    HalfSpace,
-    ProximityProperties,
-    RoleAssign,
     SceneGraph,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
-    CoulombFriction,
     MultibodyPlant,
     MultibodyPlantConfig,
 )
@@ -45,14 +38,17 @@ from pydrake.multibody.tree import (
     PlanarJoint,
     RevoluteJoint,
     RigidBody,
+    RotationalInertia,
+    SpatialInertia,
 )
 from pydrake.systems.framework import Context, DiagramBuilder
 
 from zmpwalk.models.contact import (
-    GROUND_HEIGHT,
     Sole,
     point_contact_scene_graph_config,
 )
+from zmpwalk.models.planar10_actuators import TABLE_II_GAINS, Planar10Drive, SetDrives
+from zmpwalk.models.planar10_contact import AddSoleContact, Planar10Contact
 
 MODEL_FILE = Path(__file__).with_name("planar10.sdf")
 
@@ -87,33 +83,7 @@ CONTACT_SPHERE_RADIUS = 0.005
 SOLE = Sole(heel=HEEL_OFFSET, toe=TOE_OFFSET, width=SOLE_WIDTH)
 # Sole corner points in the foot frame (origin on the ankle axis).
 SOLE_CORNERS_F = SOLE.corners_F(height=-ANKLE_HEIGHT)
-
-# Shibuya Table II, simulation column: Kp [N m/rad], Kv [N m s/rad]. The paper's
-# gains act with a disturbance observer, so they are really acceleration gains
-# (2500 = 50^2, 100 = 2 * 50: critically damped at 50 rad/s); here they are
-# the torque gains of Drake's implicit PD.
-TABLE_II_GAINS = PdControllerGains(p=2500.0, d=100.0)
-
-
-@dataclass
-class Planar10Contact:
-    """Contact material for the sole spheres and the ground.
-
-    Args:
-        point_stiffness: point-contact stiffness of each geometry [N/m]. Two
-            touching geometries combine in series, so sphere on ground is half
-            of it.
-        hunt_crossley_dissipation: Hunt-Crossley dissipation [s/m].
-        static_friction: Coulomb static friction coefficient [-].
-        dynamic_friction: Coulomb dynamic friction coefficient [-] (the only one
-            the discrete solver uses).
-    """
-
-    # Standing on eight spheres, each sinks about 0.5 mm (1e5 N/m in series).
-    point_stiffness: float = 2.0e5
-    hunt_crossley_dissipation: float = 20.0
-    static_friction: float = 1.0
-    dynamic_friction: float = 1.0
+DRIVE = Planar10Drive()  # every pitch joint's geared motor (planar10_actuators).
 
 
 @dataclass
@@ -150,6 +120,8 @@ def AddPlanar10(
     scene_graph: SceneGraph | None = None,
     *,
     gains: PdControllerGains | None = TABLE_II_GAINS,
+    drive: Planar10Drive | None = DRIVE,
+    payload: float = 0.0,
     contact: Planar10Contact | None = None,
     add_ground: bool = True,
     model_name: str | None = None,
@@ -164,13 +136,14 @@ def AddPlanar10(
         gains: PD gains for every actuator, or None for torque-only actuators.
             A discrete plant applies them implicitly; a continuous one as
             explicit torques.
+        drive: every joint's geared motor, or None for direct drives.
+        payload: kg, a point mass welded at the trunk's CoG.
         contact: contact material for the spheres and the ground.
         add_ground: add a HalfSpace ground at z = GROUND_HEIGHT on the world
             body.
         model_name: a prefix for the model instance name ("name::planar10"), for
             several robots in one plant (add the ground only once).
     """
-    contact = contact or Planar10Contact()
     parser = Parser(plant, model_name) if model_name else Parser(plant)
     (model_instance,) = parser.AddModels(str(MODEL_FILE))
     trunk = plant.GetBodyByName(TRUNK_BODY, model_instance)
@@ -201,42 +174,19 @@ def AddPlanar10(
     if gains is not None:
         for actuator in actuators:
             actuator.set_controller_gains(gains)
+    SetDrives(actuators, drive)
+    if payload > 0.0:
+        point = SpatialInertia.MakeFromCentralInertia(
+            payload, [0, 0, 0], RotationalInertia(0, 0, 0)
+        )
+        load = plant.AddRigidBody("payload", model_instance, point)
+        X_TrunkLoad = RigidTransform(trunk.default_com())
+        plant.WeldFrames(trunk.body_frame(), load.body_frame(), X_TrunkLoad)
 
-    props = ProximityProperties()
-    AddContactMaterial(
-        dissipation=contact.hunt_crossley_dissipation,
-        point_stiffness=contact.point_stiffness,
-        friction=CoulombFriction(contact.static_friction, contact.dynamic_friction),
-        properties=props,
-    )
     sides = ("right", "left")
     sole = {s: plant.GetBodyByName(f"{s}_foot", model_instance) for s in sides}
     welds = {s: plant.GetJointByName(f"{s}_ankle_roll", model_instance) for s in sides}
-    if scene_graph is not None:
-        sole_geometries = []
-        for foot in sole.values():
-            for geometry_id in plant.GetCollisionGeometriesForBody(foot):
-                scene_graph.AssignRole(
-                    plant.get_source_id(), geometry_id, props, RoleAssign.kReplace
-                )
-                sole_geometries.append(geometry_id)
-        # The inner sole edges are 4 cm apart; never let the feet touch each
-        # other when the swing foot passes the stance foot.
-        scene_graph.collision_filter_manager().Apply(
-            CollisionFilterDeclaration().ExcludeWithin(GeometrySet(sole_geometries))
-        )
-    if add_ground and plant.geometry_source_is_registered():
-        X_WGround = RigidTransform([0.0, 0.0, GROUND_HEIGHT])
-        plant.RegisterCollisionGeometry(
-            plant.world_body(), X_WGround, HalfSpace(), "ground", props
-        )
-        plant.RegisterVisualGeometry(
-            plant.world_body(),
-            RigidTransform([0.0, 0.0, GROUND_HEIGHT - 0.005]),
-            Box(6.0, 1.0, 0.01),
-            "ground_visual",
-            np.array([0.8, 0.8, 0.75, 1.0]),
-        )
+    AddSoleContact(plant, scene_graph, sole.values(), contact, add_ground)
 
     return Planar10(
         model_instance=model_instance,
@@ -256,6 +206,8 @@ def MakePlanar10Plant(
     *,
     builder: DiagramBuilder | None = None,
     gains: PdControllerGains | None = TABLE_II_GAINS,
+    drive: Planar10Drive | None = DRIVE,
+    payload: float = 0.0,
     contact: Planar10Contact | None = None,
     add_ground: bool = True,
     discrete_contact_approximation: str = "lagged",
@@ -271,6 +223,7 @@ def MakePlanar10Plant(
         builder: the builder to add to; a new one if None.
         gains: PD gains of every actuator, or None for torque-only actuators
             (ignored when time_step is 0).
+        drive, payload: as AddPlanar10.
         contact: contact material (see Planar10Contact).
         add_ground: add the ground HalfSpace.
         discrete_contact_approximation: "lagged", "similar" or "sap" (the ones
@@ -293,6 +246,8 @@ def MakePlanar10Plant(
         plant,
         scene_graph,
         gains=gains if time_step > 0 else None,
+        drive=drive,
+        payload=payload,
         contact=contact,
         add_ground=add_ground,
     )

@@ -43,7 +43,7 @@ def single_joint(inertia, nominal_inertia, disturbance, q_d, cutoff=TABLE_II_CUT
         builder,
         plant,
         joint.model_instance(),
-        "pd_dob",
+        "pd-dob",
         nominal_inertia=[nominal_inertia],
         cutoff=cutoff,
     )

@@ -11,20 +11,21 @@ from single_joint import DT, single_joint
 from zmpwalk.models.contact import point_contact_scene_graph_config
 from zmpwalk.models.planar10 import (
     ANKLE_HEIGHT,
+    DRIVE,
     AddPlanar10,
     MakePlanar10Plant,
     SetPlanar10Posture,
     leg_ik,
     standing_posture,
 )
+from zmpwalk.systems.control.joint_inertia import NominalJointInertia
 from zmpwalk.systems.control.joint_servo import (
     DEFAULT_SERVO,
     TABLE_II_KP,
     TABLE_II_KV,
     ActuatorGainsFor,
     AddJointServo,
-    JointServo,
-    NominalJointInertia,
+    PdDobServo,
     pd_dob_matrices,
 )
 
@@ -74,23 +75,27 @@ def test_closed_loop_matches_the_difference_equation():
         assert joint.get_angular_rate(plant_context) == pytest.approx(v, abs=1e-10)
 
 
-def _planar10_run(kind, posture, duration, rotor_inertia=0.0):
-    """Stands planar10 at ``posture`` with servo ``kind``; max |q - q_d| over
-    the last 0.1 s (inf if it blew up) and the plant's final joint rates."""
+def _planar10_run(kind, posture, duration, drive=DRIVE, nominal_inertia=None):
+    """Stands planar10 at ``posture`` with servo ``kind`` and its joints
+    geared by ``drive`` (None: direct drives); J_n the mass-matrix diagonal
+    at the posture unless given. Returns max |q - q_d| over the last 0.1 s
+    (inf if it blew up)."""
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(time_step=DT, contact_model="point")
     plant, scene_graph = AddMultibodyPlant(
         config, point_contact_scene_graph_config(), builder
     )
-    robot = AddPlanar10(plant, scene_graph, gains=ActuatorGainsFor(kind))
-    for actuator in robot.actuators:
-        actuator.set_default_rotor_inertia(rotor_inertia)
-        actuator.set_default_gear_ratio(1.0)
+    robot = AddPlanar10(plant, scene_graph, gains=ActuatorGainsFor(kind), drive=drive)
     plant.Finalize()
     context = plant.CreateDefaultContext()
     SetPlanar10Posture(plant, context, robot, posture)
     control = AddJointServo(
-        builder, plant, robot.model_instance, kind, plant_context=context
+        builder,
+        plant,
+        robot.model_instance,
+        kind,
+        nominal_inertia=nominal_inertia,
+        plant_context=context,
     )
     desired = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
     builder.Connect(desired.get_output_port(), control.desired_state_input)
@@ -116,24 +121,33 @@ def _one_foot_posture():
 
 
 def test_planar10_servo_verdict():
-    """On planar10 at 1 ms: implicit PD (the default) holds both stances;
-    PD + DOB at Table II with J_n = the mass-matrix diagonal diverges; with
-    1 kg m^2 reflected rotor inertia per joint PD + DOB holds, error -> 0."""
-    assert DEFAULT_SERVO == "implicit_pd"
+    """On planar10 at 1 ms: PD + DOB at Table II (the default) diverges on
+    direct drives (J_n the mass-matrix diagonal) and holds both stances on
+    planar10's geared joints, error -> 0 (2.5e-5 and 8.4e-5 rad measured with
+    J_n = the diagonal at the posture, 5e-6 and 6e-6 with the walk's J_n); the
+    PD alone sags (2.8 and 7.1 mrad); Drake's implicit PD at the same numbers
+    read as torque gains sags 8.2 and 20.5 mrad, geared or not."""
+    assert DEFAULT_SERVO == "pd-dob"
     both_feet = standing_posture(0.55, -0.05, 0.05)
     one_foot = _one_foot_posture()
-    # Gravity sag of a PD without integral action: 8 mrad and 21 mrad.
-    assert _planar10_run("implicit_pd", both_feet, 0.6) < 0.01
-    assert _planar10_run("implicit_pd", one_foot, 0.6) < 0.025
-    assert _planar10_run("pd_dob", both_feet, 0.3) > 0.5
-    assert _planar10_run("pd_dob", one_foot, 0.3) > 0.5
-    assert _planar10_run("pd_dob", one_foot, 1.0, rotor_inertia=1.0) < 2e-4
+    walk_inertia = [2.7, 2.9, 3.0] * 2  # kg m^2, planar_walk's J_n, rounded
+    for posture, sag in ((both_feet, 0.01), (one_foot, 0.025)):
+        assert _planar10_run("pd-dob", posture, 0.3, drive=None) > 0.5
+        assert _planar10_run("pd-dob", posture, 1.0) < 2e-4
+        assert (
+            _planar10_run("pd-dob", posture, 1.0, nominal_inertia=walk_inertia) < 2e-5
+        )
+        pd = _planar10_run("pd-no-dob", posture, 1.0, nominal_inertia=walk_inertia)
+        assert 1e-3 < pd < sag
+        # Gravity sag of a PD without integral action.
+        assert sag / 2 < _planar10_run("pd", posture, 0.6) < sag
+        assert sag / 2 < _planar10_run("pd", posture, 0.6, drive=None) < sag
 
 
 def test_nominal_inertia_is_the_outboard_inertia():
     """At the standing posture J_n is the mass-matrix diagonal: the ankle's is
-    the inertia of the bodies below it about its axis, the same for both
-    legs."""
+    the inertia of the bodies below it about its axis plus the drive's
+    reflected inertia ratio^2 x rotor inertia, the same for both legs."""
     _, plant, _, robot = MakePlanar10Plant(gains=None)
     context = plant.CreateDefaultContext()
     SetPlanar10Posture(plant, context, robot, standing_posture(0.55, -0.05, 0.05))
@@ -145,17 +159,18 @@ def test_nominal_inertia_is_the_outboard_inertia():
         context, ankle.body_frame(), [ankle.index(), robot.sole["left"].index()]
     )
     I_ankle = M_ankle.CalcRotationalInertia().CopyToFullMatrix3()
-    assert J_n[2] == pytest.approx(I_ankle[1, 1], rel=1e-9)
+    reflected = DRIVE.gear_ratio**2 * DRIVE.rotor_inertia
+    assert J_n[2] == pytest.approx(I_ankle[1, 1] + reflected, rel=1e-9)
     np.testing.assert_allclose(J_n[:3], J_n[3:], rtol=1e-2)
     assert J_n[0] > J_n[1] > J_n[2] > 0
 
 
 def test_pd_gains_make_the_plant_ignore_actuation():
-    """Why pd_dob refuses PD-gained actuators: with gains and no desired state,
+    """Why pd-dob refuses PD-gained actuators: with gains and no desired state,
     Drake 1.51 drops the actuation input (a torque-only plant responds)."""
-    for kind, responds in (("implicit_pd", False), ("pd_dob", True)):
+    for kind, responds in (("pd", False), ("pd-dob", True)):
         builder, plant, _, robot = MakePlanar10Plant(
-            gains=ActuatorGainsFor(kind), add_ground=False
+            gains=ActuatorGainsFor(kind), drive=None, add_ground=False
         )
         simulator = Simulator(builder.Build())
         plant_context = plant.GetMyMutableContextFromRoot(
@@ -169,15 +184,15 @@ def test_pd_gains_make_the_plant_ignore_actuation():
         assert (abs(ankle_rate) > 0.1) == responds
     builder, plant, _, robot = MakePlanar10Plant()
     with pytest.raises(ValueError, match="torque-only"):
-        AddJointServo(builder, plant, robot.model_instance, "pd_dob")
+        AddJointServo(builder, plant, robot.model_instance, "pd-dob")
     builder, plant, _, robot = MakePlanar10Plant(gains=None)
     with pytest.raises(ValueError, match="PD gains"):
-        AddJointServo(builder, plant, robot.model_instance, "implicit_pd")
+        AddJointServo(builder, plant, robot.model_instance, "pd")
 
 
 def test_servo_ports():
     """Named ports of the right sizes; the DOB state can be preset."""
-    servo = JointServo([0.1, 0.2])
+    servo = PdDobServo([0.1, 0.2])
     assert servo.get_desired_state_input_port().size() == 4
     assert servo.get_measured_state_input_port().size() == 4
     assert servo.get_joint_torque_output_port().size() == 2

@@ -1,6 +1,7 @@
 """Tests of planar10's offline walking pattern
 (zmpwalk.systems.pattern.planar_pattern): the multibody correction of the
-waist and the PD sag feed-forward."""
+waist and the PD sag feed-forward (for Drake's implicit PD at Table II's
+numbers read as torque gains)."""
 
 import dataclasses
 
@@ -12,6 +13,7 @@ from pydrake.systems.primitives import TrajectorySource
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
+from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
 from zmpwalk.systems.kinematics.planar_ik_batch import PlanarWaistIk
 from zmpwalk.systems.pattern.planar_pattern import (
     PlanarPatternOptions,
@@ -41,7 +43,10 @@ def patterns(nominal):
         scenario = load_scenario(name)
         plan = MakeSagittalPlan(scenario, planner, SOLE)
         ik = PlanarWaistIk(*nominal)
-        out[key] = (plan, PlanPlanarPattern(plan, DT, scenario.com_height, ik))
+        pattern = PlanPlanarPattern(
+            plan, DT, scenario.com_height, ik, joint_stiffness=TABLE_II_GAINS.p
+        )
+        out[key] = (plan, pattern)
     return out
 
 
@@ -101,7 +106,8 @@ def test_correction_brings_the_multibody_zmp_onto_the_plan(nominal, patterns, ke
     stopping tolerance of 0.2 mm and a margin; 0.08-0.1 mm measured) and
     within 10 um of the ZMP the correction computed from Drake's spatial
     momentum (0.5 um measured: the two finite differences differ at
-    O(dt^2))."""
+    O(dt^2); the first lift-off and the last touch-down, where the planned
+    sole sink's rate has a corner, are left out)."""
     plant, _ = nominal
     plan, pattern = patterns[key]
     history = np.array(pattern.rms_error_history)
@@ -110,7 +116,11 @@ def test_correction_brings_the_multibody_zmp_onto_the_plan(nominal, patterns, ke
     assert pattern.rms_error < PlanarPatternOptions().tolerance
     zmp = zmp_from_bodies(plant, pattern.motion.q, DT)
     window = pattern.window.copy()
-    window[[0, -1]] = False  # one-sided differences at the ends
+    # At the window's first and last two samples a sole leaves or meets the
+    # ground, its planned sink's rate has a corner, and the two differences
+    # differ at O(dt) (24 um measured).
+    inside = np.flatnonzero(window)
+    window[inside[[0, 1, -2, -1]]] = False
     error = zmp - plan.sample(pattern.t).zmp_ref[:, 0]
     assert _rms(error[window]) < 2.5e-4
     np.testing.assert_allclose(

@@ -1,4 +1,5 @@
-"""Control: Kaynov's decoupled stabilizer and its design, the joint servo and
+"""Control: Kaynov's decoupled stabilizer and its design, the joint servo
+(Shibuya's PD + disturbance observer), the joint inertia it must cover and
 its stability.
 
 Inside the library import from the exact module; this package re-exports the
@@ -26,6 +27,12 @@ from zmpwalk.systems.control.compliant_ankle import (
     KaynovPrintedModel,
     LinearizeCompliantAnkle,
 )
+from zmpwalk.systems.control.joint_inertia import (
+    HeldFootInertia,
+    JointInertiaRange,
+    NominalJointInertia,
+    WalkJointInertiaRange,
+)
 from zmpwalk.systems.control.joint_servo import (
     DEFAULT_SERVO,
     SERVO_KINDS,
@@ -36,8 +43,7 @@ from zmpwalk.systems.control.joint_servo import (
     ActuatorGainsFor,
     AddJointServo,
     JointControl,
-    JointServo,
-    NominalJointInertia,
+    PdDobServo,
     pd_dob_matrices,
 )
 from zmpwalk.systems.control.servo_stability import (
@@ -63,6 +69,10 @@ from zmpwalk.systems.control.time_scale import (
     DoublePendulumLinearModel,
     FrequencyRatio,
     LinearizeDoubleInvertedPendulum,
+)
+from zmpwalk.systems.control.varying_inertia_servo import (
+    MassMatrixDiagonal,
+    VaryingInertiaServo,
 )
 
 __all__ = [
@@ -97,7 +107,12 @@ __all__ = [
     "HumanoidDoublePendulum",
     "HumanoidPendulumFigures",
     "JointControl",
-    "JointServo",
+    "HeldFootInertia",
+    "JointInertiaRange",
+    "MassMatrixDiagonal",
+    "PdDobServo",
+    "VaryingInertiaServo",
+    "WalkJointInertiaRange",
     "KaynovPrintedModel",
     "LinearizeCompliantAnkle",
     "LinearizeDoubleInvertedPendulum",

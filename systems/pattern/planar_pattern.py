@@ -8,18 +8,28 @@ waist (the bent legs carry 59 % of the mass, the trunk's CoG is above the
 hips), and the ZMP the planned motion needs is 5 cm off the plan's over the
 walking window (RMS). As for the humanoid (``walking_pattern``):
 
-1. the plan's CoG x and ZMP x and its contact schedule, sampled at ``dt``;
+1. the plan's CoG x and ZMP x and its contact schedule, sampled at ``dt``,
+   and the feet of ``swing_foot``, each sole on the ground lowered by the
+   sink of the compliant contact under its share of the weight (about 1 mm
+   in single support): the legs then meet the ground where the simulated
+   soles sit, and a stiff servo (the disturbance observer's integral action)
+   does not push a landing foot into it or the two legs of a double support
+   against each other;
 2. the waist trajectory corrected for the multibody robot
    (``multibody_correction``): the plan's CoG as the base pattern, a linear
    generator as the stage, each pass solved by the closed-form IK
-   (``planar_ik_batch``) with the swing feet of ``swing_foot`` and its ZMP
+   (``planar_ik_batch``) with those feet and its ZMP
    from Newton-Euler (``multibody_zmp``). A pass leaves about a third of the
    error: the waist moves a little over half of the robot's mass;
-3. the joint references: the IK's angles plus the PD sag under the planned
-   loads (``compliance_feedforward``; planar10 has no bushings), and the
-   IK's joint rates. Without the sag feed-forward the Table II gains let
-   the legs give by up to 28 mrad, which moves the ZMP by centimetres and
-   undoes the correction.
+3. the joint references: the IK's angles and joint rates, and the planned
+   joint torques (``compliance_feedforward``'s inverse dynamics under the
+   planned ground wrench). For a servo without integral action, Drake's
+   implicit PD, the angles carry the PD sag under those torques
+   (planar10 has no bushings): without it the Table II gains read as
+   torque gains let the legs give by up to 28 mrad, which moves the ZMP by
+   centimetres and undoes the correction. The disturbance observer of
+   ``joint_servo`` needs no sag (it has integral action); it starts from
+   the torques of the first sample.
 
 Nothing in this chain has a feedback input, so the walk plays the joint
 references back from a TrajectorySource (``diagrams/planar_walk``).
@@ -30,6 +40,7 @@ import dataclasses
 import numpy as np
 
 from zmpwalk.models.contact import GRAVITY
+from zmpwalk.models.planar10_contact import Planar10Contact
 from zmpwalk.systems.control.compliance_feedforward import (
     CalcFeedforwardTorques,
     DeflectionCompensation,
@@ -54,8 +65,12 @@ class PlanarPatternOptions:
     stage: the linear generator of the correction stage
         (``generators.METHODS``).
     compensate_compliance: add the PD sag under the planned loads to the
-        joint references.
+        joint references, for a servo with a joint stiffness
+        (``PlanPlanarPattern``'s ``joint_stiffness``).
     clearance: m, the swing sole's peak height.
+    foot_stiffness: N/m, the vertical contact stiffness of a sole on the
+        ground (``Planar10Contact.foot_stiffness``) the planned sole sink is
+        computed with; None for a rigid ground (no sink).
     """
 
     corrections: int = 6
@@ -63,6 +78,19 @@ class PlanarPatternOptions:
     stage: str = "convolution-exact"
     compensate_compliance: bool = True
     clearance: float = DEFAULT_CLEARANCE
+    foot_stiffness: float | None = Planar10Contact().foot_stiffness()
+
+
+@dataclasses.dataclass
+class PlanarWalkingPattern(WalkingPattern):
+    """A WalkingPattern of planar10 with the planned torques.
+
+    Args:
+        joint_torques: (M, 6) N m, the leg joints' torques the planned
+            motion needs (actuator order).
+    """
+
+    joint_torques: np.ndarray | None = None
 
 
 def PlanPlanarPattern(
@@ -72,7 +100,8 @@ def PlanPlanarPattern(
     ik: PlanarWaistIk,
     options: PlanarPatternOptions | None = None,
     gravity: float = GRAVITY,
-) -> WalkingPattern:
+    joint_stiffness=None,
+) -> PlanarWalkingPattern:
     """Plans the walk of ``plan`` for the nominal planar10 (module docstring).
 
     Args:
@@ -80,17 +109,28 @@ def PlanPlanarPattern(
         dt: s, the sample period.
         waist_height: m, the waist's constant height (the plan's z_s).
         ik: the nominal robot's closed-form IK; its plant is the nominal
-            model (the PD gains of its actuators give the sag).
+            model.
         options: PlanarPatternOptions.
+        joint_stiffness: N m/rad, the servo's position stiffness (one value
+            or one per joint) the sag is computed with; None for a servo
+            with integral action (no sag).
 
     Returns:
-        A WalkingPattern whose com_pattern is the waist's (x alone, (M, 1))
-        and whose zmp_multibody is the ZMP x (M, 1); no IMU acceleration.
+        A PlanarWalkingPattern whose com_pattern is the waist's (x alone,
+        (M, 1)) and whose zmp_multibody is the ZMP x (M, 1); no IMU
+        acceleration.
     """
     options = options or PlanarPatternOptions()
     t = np.arange(int(np.floor(plan.duration / dt + 1e-9)) + 1) * dt
     base = plan.sample(t)
     feet = sample_feet(plan.schedule, t, options.clearance)
+    if options.foot_stiffness is not None:
+        # The planned ZMP shares the weight between the feet; the waist
+        # height is constant, so the vertical force is the weight.
+        weight = ik.plant.CalcTotalMass(ik.CreateScratchContext()) * gravity
+        shares = FootLoadShares(plan.schedule, t, base.zmp_ref)
+        for side, p_WFoot in feet.items():
+            p_WFoot[:, 2] -= shares[side] * weight / options.foot_stiffness
     window = walking_window(plan.schedule, t)
 
     def solve_motion(pattern):
@@ -118,14 +158,14 @@ def PlanPlanarPattern(
     # motion its torque k_p (q_d - q) + k_d (v_d - v) is tau. The offset's
     # rate does not belong in v_d (k_d d(tau / k_p)/dt would be an extra
     # torque; at LIPM's instantaneous support exchange a 150 N m pulse).
-    v = motion.v[:, [joint.velocity_start() for joint in robot.leg_joints]]
-    if options.compensate_compliance:
-        shares = FootLoadShares(plan.schedule, t, corrected.wrench.zmp())
-        torques = CalcFeedforwardTorques(
-            ik.plant, robot, motion, corrected.wrench, shares
-        )
-        kp = [actuator.get_controller_gains().p for actuator in robot.actuators]
-        q = q + DeflectionCompensation(robot, torques, kp, None)
-    return WalkingPattern.FromCorrection(
+    legs = [joint.velocity_start() for joint in robot.leg_joints]
+    v = motion.v[:, legs]
+    shares = FootLoadShares(plan.schedule, t, corrected.wrench.zmp())
+    torques = CalcFeedforwardTorques(ik.plant, robot, motion, corrected.wrench, shares)
+    if options.compensate_compliance and joint_stiffness is not None:
+        q = q + DeflectionCompensation(robot, torques, joint_stiffness, None)
+    pattern = PlanarWalkingPattern.FromCorrection(
         plan.schedule, corrected, waist_height, feet, (q, v), window
     )
+    pattern.joint_torques = torques.tau[:, legs]
+    return pattern
