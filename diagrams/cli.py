@@ -15,6 +15,7 @@ from zmpwalk.diagrams.cli_help import (
     HelpFormatter,
     add_humanoid_flags,
     add_output,
+    add_planar_flags,
     help_list,
     method_list,
     scenarios_text,
@@ -149,7 +150,10 @@ def _add_walk_command(subcommands, methods):
         help="humanoid only: the CoM pattern generator (listed above), default "
         "convolution-exact",
     )
-    add_humanoid_flags(walk, HumanoidWalkOptions(), "humanoid only: ")
+    add_humanoid_flags(
+        walk, HumanoidWalkOptions(), "humanoid only: ", payload_prefix=""
+    )
+    add_planar_flags(walk)
     walk.add_argument("--options", metavar="FILE", help=OPTIONS_HELP)
     walk.add_argument("--meshcat", action="store_true", help=MESHCAT_HELP)
     add_output(

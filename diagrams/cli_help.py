@@ -106,11 +106,13 @@ def method_list(methods) -> str:
     return help_list("methods", {m: METHOD_HELP[m] for m in methods})
 
 
-def add_humanoid_flags(parser, defaults, prefix: str, zmp="", attitude=""):
+def add_humanoid_flags(
+    parser, defaults, prefix: str, zmp="", attitude="", payload_prefix=None
+):
     """The humanoid's switches, model error and noise flags (shared by walk
     and balance), their defaults those of ``defaults`` (HumanoidLoopOptions);
-    ``prefix`` starts each help text, ``zmp`` and ``attitude`` end the
-    loops' switches."""
+    ``prefix`` starts each help text (``payload_prefix`` the payload's, if
+    given), ``zmp`` and ``attitude`` end the loops' switches."""
     for flag, text in (
         ("--no-stabilizer", "run without Kaynov's stabilizer"),
         ("--no-zmp-control", "the stabilizer without its ankle ZMP loop" + zmp),
@@ -132,7 +134,8 @@ def add_humanoid_flags(parser, defaults, prefix: str, zmp="", attitude=""):
         "--payload",
         type=non_negative,
         metavar="KG",
-        help=f"{prefix}an unmodelled point mass at the trunk CoM (kg), default "
+        help=f"{prefix if payload_prefix is None else payload_prefix}an "
+        "unmodelled point mass at the trunk CoM (kg), default "
         f"{defaults.payload:g}",
     )
     parser.add_argument(
@@ -146,4 +149,34 @@ def add_humanoid_flags(parser, defaults, prefix: str, zmp="", attitude=""):
         type=int,
         metavar="N",
         help=f"{prefix}noise seed, default {defaults.seed}",
+    )
+
+
+def add_planar_flags(parser):
+    """planar10's joint servo and its disturbances (walk only)."""
+    from zmpwalk.diagrams.planar_walk import NOMINAL_INERTIAS, PlanarWalkOptions
+    from zmpwalk.systems.control.joint_servo import SERVO_KINDS
+
+    defaults = PlanarWalkOptions()
+    parser.add_argument(
+        "--servo",
+        choices=SERVO_KINDS,
+        help="planar10 only: the joint servo, pd-dob Shibuya's PD + disturbance "
+        "observer (Table II) on the geared joints, pd-no-dob the same PD "
+        "without the observer, pd Drake's implicit PD with Table II's numbers "
+        f"as torque gains; default {defaults.servo}",
+    )
+    parser.add_argument(
+        "--nominal-inertia",
+        choices=NOMINAL_INERTIAS,
+        help="planar10 only, pd-dob and pd-no-dob: the servo's nominal inertia, "
+        "constant per joint (centred on the walk's range) or the mass-matrix "
+        f"diagonal at every step; default {defaults.nominal_inertia}",
+    )
+    parser.add_argument(
+        "--knee-disturbance",
+        type=float,
+        metavar="NM",
+        help="planar10 only: a torque step (N m) on the stance knee from the "
+        "middle of the second single support on; default 0",
     )

@@ -32,10 +32,10 @@ HUMANOID_ONLY = (
     "no_zmp_control",
     "no_attitude_control",
     "com_offset",
-    "payload",
     "sensor_noise",
     "seed",
 )
+PLANAR_ONLY = ("planner", "servo", "nominal_inertia", "knee_disturbance")
 # The humanoid's flags of model error and noise that name a results folder:
 # (flag, its value in HumanoidLoopOptions), in the order of the command line.
 HUMANOID_MODEL_FLAGS = (
@@ -139,7 +139,21 @@ def walk_options(args):
         from zmpwalk.diagrams.planar_walk import PlanarWalkOptions
 
         defaults = PlanarWalkOptions()
-        return _given(_file_options(args, defaults), planner=args.planner), defaults
+        options = _given(
+            _file_options(args, defaults),
+            planner=args.planner,
+            servo=args.servo,
+            nominal_inertia=args.nominal_inertia,
+            payload=args.payload,
+        )
+        if args.knee_disturbance is not None:
+            options = dataclasses.replace(
+                options,
+                knee_disturbance=dataclasses.replace(
+                    options.knee_disturbance, torque=args.knee_disturbance
+                ),
+            )
+        return options, defaults
     from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 
     defaults = HumanoidWalkOptions()
@@ -163,7 +177,17 @@ def walk_scenario(args):
 def _walk_folder(args, scenario) -> str:
     o, d = walk_options(args)
     if args.robot == "planar10":
-        settings = [("planner", o.planner, d.planner)]
+        settings = [
+            ("planner", o.planner, d.planner),
+            ("servo", o.servo, d.servo),
+            ("nominal-inertia", o.nominal_inertia, d.nominal_inertia),
+            ("payload", o.payload, d.payload),
+            (
+                "knee-disturbance",
+                o.knee_disturbance.torque,
+                d.knee_disturbance.torque,
+            ),
+        ]
     else:
         settings = [(flag, value(o), value(d)) for flag, value in HUMANOID_FLAGS]
     return results_folder_name(
@@ -279,7 +303,7 @@ def reject_options_of_the_other_robot(args):
             name for name in HUMANOID_ONLY if getattr(args, name) not in (None, False)
         ]
     else:
-        given = ["planner"] if args.planner is not None else []
+        given = [name for name in PLANAR_ONLY if getattr(args, name) is not None]
     if given:
         flags = ", ".join("--" + name.replace("_", "-") for name in given)
         raise BadInput(f"zmpwalk walk: {flags} does not apply to --robot {args.robot}")
