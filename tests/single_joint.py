@@ -12,11 +12,12 @@ from zmpwalk.systems.control.joint_servo import TABLE_II_CUTOFF, AddJointServo
 DT = 1e-3  # plant and servo period [s]
 
 
-def add_rotor(builder, inertia, gains=None):
-    """A finalized discrete plant holding a rotor of ``inertia`` (kg m^2) on a
-    revolute joint with one actuator (PD ``gains``, or torque-only if None).
-    Returns (plant, joint)."""
-    plant, _ = AddMultibodyPlantSceneGraph(builder, DT)
+def add_rotor(builder, inertia, gains=None, drive=None, time_step=DT):
+    """A finalized plant (discrete at ``time_step``, continuous if 0) holding
+    a rotor of ``inertia`` (kg m^2) on a revolute joint with one actuator
+    (PD ``gains``, or torque-only if None), geared by ``drive``
+    (Planar10Drive; None: direct). Returns (plant, joint)."""
+    plant, _ = AddMultibodyPlantSceneGraph(builder, time_step)
     J = inertia
     body = plant.AddRigidBody(
         "rotor",
@@ -30,6 +31,9 @@ def add_rotor(builder, inertia, gains=None):
     actuator = plant.AddJointActuator("motor", joint)
     if gains is not None:
         actuator.set_controller_gains(gains)
+    if drive is not None:
+        actuator.set_default_rotor_inertia(drive.rotor_inertia)
+        actuator.set_default_gear_ratio(drive.gear_ratio)
     plant.Finalize()
     return plant, joint
 

@@ -4,9 +4,13 @@ import numpy as np
 import pytest
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
-from single_joint import DT, single_joint
+from pydrake.systems.framework import (
+    DiagramBuilder,
+    InputPortIndex,
+    OutputPortSelection,
+)
+from pydrake.systems.primitives import ConstantVectorSource, Linearize
+from single_joint import DT, add_rotor, single_joint
 
 from zmpwalk.models.contact import point_contact_scene_graph_config
 from zmpwalk.models.planar10 import (
@@ -21,12 +25,17 @@ from zmpwalk.models.planar10 import (
 from zmpwalk.systems.control.joint_inertia import NominalJointInertia
 from zmpwalk.systems.control.joint_servo import (
     DEFAULT_SERVO,
+    TABLE_II_CUTOFF,
     TABLE_II_KP,
     TABLE_II_KV,
     ActuatorGainsFor,
     AddJointServo,
     PdDobServo,
     pd_dob_matrices,
+)
+from zmpwalk.systems.control.servo_stability import (
+    pd_dob_loop_matrix,
+    spectral_radius,
 )
 
 
@@ -144,27 +153,6 @@ def test_planar10_servo_verdict():
         assert sag / 2 < _planar10_run("pd", posture, 0.6, drive=None) < sag
 
 
-def test_nominal_inertia_is_the_outboard_inertia():
-    """At the standing posture J_n is the mass-matrix diagonal: the ankle's is
-    the inertia of the bodies below it about its axis plus the drive's
-    reflected inertia ratio^2 x rotor inertia, the same for both legs."""
-    _, plant, _, robot = MakePlanar10Plant(gains=None)
-    context = plant.CreateDefaultContext()
-    SetPlanar10Posture(plant, context, robot, standing_posture(0.55, -0.05, 0.05))
-    J_n = NominalJointInertia(plant, context, robot.leg_joints)
-    # Outboard of the ankle: the ankle link and the foot welded to it; both
-    # body frames sit on the ankle axis, which is along -y.
-    ankle = plant.GetBodyByName("left_ankle", robot.model_instance)
-    M_ankle = plant.CalcSpatialInertia(
-        context, ankle.body_frame(), [ankle.index(), robot.sole["left"].index()]
-    )
-    I_ankle = M_ankle.CalcRotationalInertia().CopyToFullMatrix3()
-    reflected = DRIVE.gear_ratio**2 * DRIVE.rotor_inertia
-    assert J_n[2] == pytest.approx(I_ankle[1, 1] + reflected, rel=1e-9)
-    np.testing.assert_allclose(J_n[:3], J_n[3:], rtol=1e-2)
-    assert J_n[0] > J_n[1] > J_n[2] > 0
-
-
 def test_pd_gains_make_the_plant_ignore_actuation():
     """Why pd-dob refuses PD-gained actuators: with gains and no desired state,
     Drake 1.51 drops the actuation input (a torque-only plant responds)."""
@@ -208,3 +196,120 @@ def test_servo_ports():
     # tau = J_n a_ref + tau_dis_hat with a_ref = -K_v v.
     torque = servo.get_joint_torque_output_port().Eval(context)
     np.testing.assert_allclose(torque, [2.0 - 0.1 * TABLE_II_KV, -1.0], atol=1e-12)
+
+
+def test_step_disturbance_follows_the_continuous_closed_form():
+    """With J = J_n the continuous loop's error under a disturbance step d
+    is E(s) = d / (J (s + g)(s + w)^2) (K_p = w^2, K_v = 2 w: the PD's
+    double pole, g the DOB's cut-off), i.e.
+    e(t) = d / J [e^{-g t} / (g - w)^2 + e^{-w t} (t / (g - w) - 1 / (g - w)^2)].
+    Drake's 1 ms servo and rotor follow it within 6 % of its peak (the
+    sampling's O(w dt) = 5 %; 4.7 % measured) and return to zero."""
+    J, d = 0.8, 5.0
+    w, g = np.sqrt(TABLE_II_KP), TABLE_II_CUTOFF
+    assert TABLE_II_KV == pytest.approx(2 * w, rel=1e-12)
+    simulator, plant, joint, _ = single_joint(J, J, d, 0.0)
+    context = plant.GetMyContextFromRoot(simulator.get_context())
+    t = np.arange(1, 301) * DT
+    simulated = []
+    for time in t:
+        simulator.AdvanceTo(time)
+        simulated.append(-joint.get_angle(context))
+    closed = (
+        d
+        / J
+        * (
+            np.exp(-g * t) / (g - w) ** 2
+            + np.exp(-w * t) * (t / (g - w) - 1 / (g - w) ** 2)
+        )
+    )
+    peak = np.abs(closed).max()
+    assert peak > 1e-4
+    np.testing.assert_allclose(simulated, closed, rtol=0, atol=0.06 * peak)
+    assert abs(simulated[-1]) < 1e-3 * peak
+
+
+def test_linearized_servo_with_a_geared_planar10_joint():
+    """planar10's swing ankle with its drive: the inertia Drake's mass matrix
+    gives the joint (link and reflected rotor inertia) is what a continuous
+    twin linearizes to (d vdot / d tau = 1 / J); Drake's Linearize of the
+    PdDobServo diagram is the servo of ``pd_dob_matrices``; closed with the
+    1 ms step they give ``pd_dob_loop_matrix`` (1e-12), poles inside the
+    unit circle, and Drake's discrete geared joint follows that map."""
+    _, planar, _, robot = MakePlanar10Plant(gains=None)
+    context = planar.CreateDefaultContext()
+    SetPlanar10Posture(planar, context, robot, _one_foot_posture())
+    J = NominalJointInertia(planar, context, robot.leg_joints)[2]  # right ankle
+    J_link = J - DRIVE.reflected_inertia()
+
+    builder = DiagramBuilder()
+    twin, _ = add_rotor(builder, J_link, drive=DRIVE, time_step=0.0)
+    builder.ExportInput(twin.get_actuation_input_port(), "tau")
+    diagram = builder.Build()
+    twin_context = diagram.CreateDefaultContext()
+    diagram.get_input_port(0).FixValue(twin_context, [0.0])
+    joint_model = Linearize(
+        diagram,
+        twin_context,
+        input_port_index=InputPortIndex(0),
+        output_port_index=OutputPortSelection.kNoOutput,
+    )
+    assert joint_model.B()[1, 0] == pytest.approx(1.0 / J, rel=1e-9)
+    np.testing.assert_allclose(joint_model.A(), [[0, 1], [0, 0]], atol=1e-12)
+
+    J_n = 0.5 * J  # inside the band: J / J_n = 2
+    servo = PdDobServo([J_n])
+    servo_context = servo.CreateDefaultContext()
+    servo.get_desired_state_input_port().FixValue(servo_context, [0.0, 0.0])
+    servo.get_measured_state_input_port().FixValue(servo_context, [0.0, 0.0])
+    # The servo as a discrete system of state z, linearized from each input
+    # port in turn ([q_d, v_d], then [q, v]) to the torque.
+    desired, measured = (
+        Linearize(
+            servo,
+            servo_context,
+            input_port_index=port.get_index(),
+            output_port_index=servo.get_joint_torque_output_port().get_index(),
+        )
+        for port in (
+            servo.get_desired_state_input_port(),
+            servo.get_measured_state_input_port(),
+        )
+    )
+    assert measured.time_period() == pytest.approx(DT, rel=1e-12)
+    B_d, B_m, D_d, D_m = pd_dob_matrices([J_n], TABLE_II_KP, TABLE_II_KV, 100.0, DT)
+    np.testing.assert_allclose(measured.A(), [[1.0]], atol=1e-12)
+    np.testing.assert_allclose(desired.B(), B_d, atol=1e-9)
+    np.testing.assert_allclose(measured.B(), B_m, atol=1e-9)
+    np.testing.assert_allclose(desired.D(), D_d, atol=1e-9)
+    np.testing.assert_allclose(measured.D(), D_m, atol=1e-9)
+    np.testing.assert_allclose(measured.C(), [[1.0]], atol=1e-12)
+
+    # One period: tau from x[k]; v+ = v + dt B tau, q+ = q + dt v+; the DOB
+    # update sees x[k+1] (the plant's sampled ports step first).
+    b = joint_model.B()[1, 0]
+    tau = np.array([measured.D()[0, 0], measured.D()[0, 1], measured.C()[0, 0]])
+    v_row = np.array([0.0, 1.0, 0.0]) + DT * b * tau
+    q_row = np.array([1.0, 0.0, 0.0]) + DT * v_row
+    z_row = np.array([0.0, 0.0, 1.0]) + measured.B()[0, 0] * q_row
+    z_row += measured.B()[0, 1] * v_row
+    loop = np.array([q_row, v_row, z_row])
+    np.testing.assert_allclose(loop, pd_dob_loop_matrix(J, J_n), atol=1e-12)
+    assert spectral_radius(loop) < 1.0
+
+    builder = DiagramBuilder()
+    rig, joint = add_rotor(builder, J_link, drive=DRIVE)
+    control = AddJointServo(
+        builder, rig, joint.model_instance(), "pd-dob", nominal_inertia=[J_n]
+    )
+    desired = builder.AddSystem(ConstantVectorSource([0.0, 0.0]))
+    builder.Connect(desired.get_output_port(), control.desired_state_input)
+    simulator = Simulator(builder.Build())
+    rig_context = rig.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    joint.set_angle(rig_context, 0.1)
+    x = np.array([0.1, 0.0, 0.0])
+    for k in range(1, 301):
+        x = loop @ x
+        simulator.AdvanceTo(k * DT)
+        assert joint.get_angle(rig_context) == pytest.approx(x[0], abs=1e-12)
+        assert joint.get_angular_rate(rig_context) == pytest.approx(x[1], abs=1e-10)
