@@ -9,26 +9,20 @@ with the observer off, ``pd`` Drake's implicit PD with Table II's numbers
 as torque gains and the sag feed-forward. Joint errors are each leg joint's
 angle less the planned (IK) angle.
 
-The knee disturbance (``KneeDisturbance``, 5 N m from the middle of the
-second single support on): its joint error is the stance knee's error less
-the same walk's without the disturbance, averaged from 0.1 s after the step
-(the servo's transient) to the end of that single support.
+The knee disturbance (``planar_disturbance``, 5 N m from the middle of the
+second single support on): its joint error is the walk's
+``stance_knee_error_rad`` (the stance knee's mean error from 0.1 s after
+the step to the end of that single support) less the same walk's without
+the disturbance.
 """
 
 import multiprocessing
 
-import numpy as np
 from pydrake.common.yaml import yaml_load_typed
 
 from zmpwalk.diagrams.options import options_text
-from zmpwalk.diagrams.planar_walk import (
-    KneeDisturbance,
-    PlanarWalkOptions,
-    simulate_planar_walk,
-)
-from zmpwalk.models.planar10 import SOLE
-from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan
-from zmpwalk.systems.planning.contact_schedule import SINGLE
+from zmpwalk.diagrams.planar_disturbance import KneeDisturbance
+from zmpwalk.diagrams.planar_walk import PlanarWalkOptions, simulate_planar_walk
 from zmpwalk.systems.planning.scenario import load_scenario
 
 SCENARIOS = {
@@ -39,15 +33,12 @@ SCENARIOS = {
 SERVOS = ("pd-dob", "pd-no-dob", "pd")
 KNEE_TORQUE = 5.0  # N m, the issue's disturbance step
 PAYLOAD = 2.0  # kg on the trunk
-TRANSIENT = 0.1  # s, left out after the disturbance step
 
 
 def _walk(job):
     scenario, text = job
     options = yaml_load_typed(schema=PlanarWalkOptions, data=text)
-    result = simulate_planar_walk(load_scenario(scenario), options)
-    errors = {k: v for k, v in result.columns.items() if k.startswith("joint_error")}
-    return result.metrics, result.columns["t"], errors
+    return simulate_planar_walk(load_scenario(scenario), options).metrics
 
 
 def _job(scenario, **fields):
@@ -61,16 +52,6 @@ def _mm(value) -> str:
 
 def _mrad(value) -> str:
     return "-" if value is None else f"{value * 1e3:.2f}"
-
-
-def knee_window(scenario, step=1):
-    """The stance knee's joint name and the disturbance's measuring window
-    (s) of single support ``step``."""
-    plan = MakeSagittalPlan(load_scenario(scenario), SCENARIOS[scenario], SOLE)
-    phase = [p for p in plan.schedule.phases if p.kind == SINGLE][step]
-    stance = "right" if phase.swing == "left" else "left"
-    start = 0.5 * (phase.t_start + phase.t_end)
-    return f"{stance}_knee", (start + TRANSIENT, phase.t_end)
 
 
 def main():
@@ -101,7 +82,7 @@ def main():
     rows = [k for k in jobs if k[2] in ("walk", "mass-matrix", "payload")]
     for key in rows:
         scenario, servo, kind = key
-        m = results[key][0]
+        m = results[key]
         label = {
             "walk": servo,
             "mass-matrix": f"{servo}, J_n = M_jj(q)",
@@ -118,26 +99,26 @@ def main():
             f"| {m['realtime_factor']:.2f}x |"
         )
 
-    knee, (low, high) = knee_window(lpm)
+    base = results[(lpm, "pd-dob", "knee")]
+    low, high = base["stance_knee_window_s"]
     print(
-        f"\n## {KNEE_TORQUE:g} N m step on the stance knee ({knee}), {lpm}\n\n"
-        f"Mean {knee} error less the undisturbed walk's, {low:.3f} to "
+        f"\n## {KNEE_TORQUE:g} N m step on the stance knee "
+        f"({base['stance_knee']}), {lpm}\n\n"
+        f"Mean stance knee error less the undisturbed walk's, {low:.3f} to "
         f"{high:.3f} s.\n"
     )
     print("| servo | fell | knee error (mrad) | ratio to pd-no-dob | ratio to pd |")
     print("|---|---|---|---|---|")
-    shift = {}
-    for servo in SERVOS:
-        m, t, errors = results[(lpm, servo, "knee")]
-        _, t0, base = results[(lpm, servo, "walk")]
-        column = f"joint_error_{knee}"
-        window = (t >= low) & (t <= high)
-        delta = errors[column] - np.interp(t, t0, base[column])
-        shift[servo] = (m["fell"], float(np.mean(delta[window])))
-    for servo, (fell, value) in shift.items():
+    shift = {
+        servo: results[(lpm, servo, "knee")]["stance_knee_error_rad"]
+        - results[(lpm, servo, "walk")]["stance_knee_error_rad"]
+        for servo in SERVOS
+    }
+    for servo, value in shift.items():
         print(
-            f"| {servo} | {fell} | {value * 1e3:.3f} "
-            f"| {value / shift['pd-no-dob'][1]:.3f} | {value / shift['pd'][1]:.3f} |"
+            f"| {servo} | {results[(lpm, servo, 'knee')]['fell']} "
+            f"| {value * 1e3:.3f} | {value / shift['pd-no-dob']:.3f} "
+            f"| {value / shift['pd']:.3f} |"
         )
 
 

@@ -11,6 +11,7 @@ standing parts (``walk_metrics``).
 
 import numpy as np
 
+from zmpwalk.diagrams.planar_disturbance import stance_knee_error
 from zmpwalk.diagrams.walk_metrics import (
     accel_jumps,
     feet_distance,
@@ -152,7 +153,10 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         else [float(J) for J in h.nominal_inertia],
         "payload_kg": float(h.options.payload),
         "knee_disturbance_nm": float(h.options.knee_disturbance.torque),
-        "knee_disturbance_start_s": h.disturbance_start,
+        "knee_disturbance_start_s": h.knee_window.start,
+        "stance_knee": h.knee_window.joint,
+        "stance_knee_window_s": [h.knee_window.low, h.knee_window.high],
+        "stance_knee_error_rad": stance_knee_error(t, errors, h.knee_window),
         "fell": fell,
         "fall_time": detector.fall_time,
         "steps_planned": len(singles),

@@ -25,10 +25,16 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from zmpwalk.diagrams.planar_disturbance import (
+    AddKneeDisturbance,
+    KneeDisturbance,
+    KneeWindow,
+    StanceKneeWindow,
+)
 from zmpwalk.diagrams.planar_log import planar_feet, planar_walk_result
 from zmpwalk.diagrams.replay import replay_recorder
 from zmpwalk.diagrams.walk_result import FallDetector, WalkResult, simulate_recorded
-from zmpwalk.models.planar10 import JOINT_NAMES, SOLE, MakePlanar10Plant
+from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
 from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
 from zmpwalk.systems.control.joint_inertia import WalkJointInertiaRange
 from zmpwalk.systems.control.joint_servo import (
@@ -50,7 +56,6 @@ from zmpwalk.systems.pattern.planar_pattern import (
 )
 from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan, SagittalPlan
 from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
-from zmpwalk.systems.planning.contact_schedule import SINGLE
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
@@ -59,20 +64,6 @@ CONTROL_PERIOD = 5e-3  # s, the pattern's samples; the log has one row per perio
 FALL_HEIGHT = 0.3  # m, waist below this is a fall.
 FALL_TILT = 0.6  # rad, trunk pitch beyond this is a fall.
 NOMINAL_INERTIAS = ("constant", "mass-matrix")
-
-
-@dataclasses.dataclass
-class KneeDisturbance:
-    """A torque step on the stance knee, from the middle of a single support
-    to the end of the walk (it follows the joint, not the stance).
-
-    Args:
-        torque: N m, about the knee's axis (0: none).
-        step: which single support (0 the first).
-    """
-
-    torque: float = 0.0
-    step: int = 1
 
 
 @dataclasses.dataclass
@@ -142,7 +133,7 @@ class PlanarWalkHandles:
     options: PlanarWalkOptions
     control: JointControl
     nominal_inertia: np.ndarray | None = None
-    disturbance_start: float | None = None
+    knee_window: KneeWindow | None = None
 
 
 def MakePlanarWalkDiagram(
@@ -203,7 +194,11 @@ def MakePlanarWalkDiagram(
             ).centred()
         control = _AddServo(builder, plant, robot, options, J_n)
     builder.Connect(joints.get_output_port(), control.desired_state_input)
-    start = _AddKneeDisturbance(builder, plant, robot, plan, options.knee_disturbance)
+    knee = StanceKneeWindow(plan.schedule, options.knee_disturbance)
+    if options.knee_disturbance.torque != 0.0:
+        AddKneeDisturbance(
+            builder, plant, robot, knee, options.knee_disturbance.torque, plan.duration
+        )
     zmp_multibody = builder.AddNamedSystem(
         "zmp_multibody_pattern",
         TrajectorySource(
@@ -259,7 +254,7 @@ def MakePlanarWalkDiagram(
         options,
         control,
         J_n,
-        start,
+        knee,
     )
 
 
@@ -286,32 +281,6 @@ def _AddServo(builder, plant, robot, options, J_n) -> JointControl:
         servo.get_nominal_inertia_input_port(),
     )
     return control
-
-
-def _AddKneeDisturbance(builder, plant, robot, plan, disturbance) -> float | None:
-    """Applies ``disturbance`` (KneeDisturbance) to the stance knee of its
-    single support as a generalized force; returns its start (s) or None."""
-    if disturbance.torque == 0.0:
-        return None
-    singles = [phase for phase in plan.schedule.phases if phase.kind == SINGLE]
-    phase = singles[disturbance.step]
-    start = 0.5 * (phase.t_start + phase.t_end)
-    stance = "right" if phase.swing == "left" else "left"
-    knee = robot.leg_joints[JOINT_NAMES.index(f"{stance}_knee")]
-    force = np.zeros((plant.num_velocities(), 2))
-    force[knee.velocity_start(), 1] = disturbance.torque
-    step = builder.AddNamedSystem(
-        "knee_disturbance",
-        TrajectorySource(
-            PiecewisePolynomial.ZeroOrderHold(
-                [0.0, start, plan.duration + 1.0], np.hstack([force, force[:, 1:]])
-            )
-        ),
-    )
-    builder.Connect(
-        step.get_output_port(), plant.get_applied_generalized_force_input_port()
-    )
-    return start
 
 
 def simulate_planar_walk(

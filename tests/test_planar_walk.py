@@ -11,6 +11,7 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 from zmpwalk.diagrams.cli import EXIT_BAD_INPUT, main
+from zmpwalk.diagrams.planar_disturbance import KneeDisturbance
 from zmpwalk.diagrams.planar_walk import (
     FALL_HEIGHT,
     FALL_TILT,
@@ -20,7 +21,8 @@ from zmpwalk.diagrams.planar_walk import (
 )
 from zmpwalk.diagrams.walk_result import FallDetector, run_with_progress
 from zmpwalk.models.contact import LOADED_FOOT_FORCE
-from zmpwalk.models.planar10 import SOLE
+from zmpwalk.models.planar10 import JOINT_NAMES, SOLE
+from zmpwalk.systems.control.joint_servo import TABLE_II_KP
 from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan
 from zmpwalk.systems.planning.contact_schedule import SINGLE
 from zmpwalk.systems.planning.scenario import SCENARIO_DIR, load_scenario
@@ -40,13 +42,15 @@ COLUMNS = (
 
 
 def test_stop_scenario_walks_and_stops(tmp_path):
-    """shibuya-table4-stop through the CLI: all steps, no fall; over the
-    walking window the F/T-measured ZMP tracks the plan within 5 mm RMS
-    (3.3 measured) and 2 cm at worst (1.3), at least 5 cm inside the
-    support interval (6.8 measured; the logged minimum as recomputed from
-    the log), the standing parts too; the F/T ZMP is the contact results'
-    within 3 mm RMS (1.7); at rest (< 1 mm/s) in the stop double support;
-    the files of the contract."""
+    """shibuya-table4-stop through the CLI with the default servo (PD +
+    DOB): all steps, no fall; over the walking window the F/T-measured ZMP
+    tracks the plan within 5 mm RMS (3.9 measured) and 2 cm at worst (1.9),
+    at least 5 cm inside the support interval (6.9 measured; the logged
+    minimum as recomputed from the log), the standing parts too, where it
+    tracks within 7 mm RMS (6.2 measured, the contact and the DOB settling
+    over the first 0.3 s; 2.6 with the implicit PD); the F/T ZMP is the
+    contact results' within 3 mm RMS (2.7); at rest (< 1 mm/s, 0.02
+    measured) in the stop double support; the files of the contract."""
     out = tmp_path / "walk"
     assert (
         main(["walk", "--robot", "planar10", "shibuya-table4-stop", "--out", str(out)])
@@ -61,7 +65,8 @@ def test_stop_scenario_walks_and_stops(tmp_path):
     assert metrics["min_support_margin_m"] > 0.05
     assert metrics["p05_support_margin_m"] > 0.06
     assert metrics["min_support_margin_standing_m"] > 0.05
-    assert metrics["rms_zmp_error_standing_m"] < 5e-3
+    assert metrics["servo"] == "pd-dob"
+    assert metrics["rms_zmp_error_standing_m"] < 7e-3
     assert metrics["rms_ft_vs_contact_zmp_m"] < 3e-3
     assert metrics["multibody_zmp_rms_error_planned_m"] < 2e-4
     assert metrics["multibody_zmp_rms_error_uncorrected_m"] > 0.04
@@ -125,15 +130,18 @@ def table3():
     }
 
 
-@pytest.mark.parametrize("planner, rms_bound", [("lpm", 8e-3), ("lipm", 1.2e-2)])
+@pytest.mark.parametrize("planner, rms_bound", [("lpm", 8e-3), ("lipm", 1.5e-2)])
 def test_table3_walks_track_the_plan(table3, planner, rms_bound):
-    """Table III's four strides, LPM and LIPM: no fall, all five steps,
-    the planned distance walked at the feet within 1 cm (5 mm short
-    measured: the feet slip a little);
+    """Table III's four strides, LPM and LIPM, with the default servo (PD +
+    DOB): no fall, all five steps, the planned distance walked at the feet
+    within 1 cm (0.1 mm short measured);
     over the walking window the F/T ZMP tracks the plan within the bound
-    (6.2 and 9.2 mm measured; the goal is 1.5 cm) and stays 5 cm inside
-    the support interval (6.5, 6.7 measured); the pattern's multibody ZMP is
-    on the plan (LIPM: its instantaneous exchanges leave 1.6 mm)."""
+    (6.1 and 13.8 mm measured, the goal is 1.5 cm; LIPM's instantaneous
+    exchanges throw the stiffer servo's ZMP up to 6 cm past the new stance
+    ankle for 0.1 s; 4.2 and 6.0 mm with the implicit PD) and stays 5 cm
+    inside the support interval (6.9, 5.8 measured); the pattern's
+    multibody ZMP is on the plan (LIPM: its instantaneous exchanges leave
+    1.4 mm)."""
     m = table3[planner].metrics
     assert not m["fell"] and m["steps_completed"] == m["steps_planned"] == 5
     phases = MakeSagittalPlan(
@@ -153,13 +161,38 @@ def test_table3_walks_track_the_plan(table3, planner, rms_bound):
 
 def test_lpm_removes_the_simulated_acceleration_jump(table3):
     """Shibuya's point on the simulated robot: the whole-body CoM's
-    acceleration jumps at LIPM's support exchanges (1.9 m/s^2 measured,
-    the planned waist's 3.57 m/s^2 shared with the legs), not at LPM's
-    switches (0.04); >= 10x."""
+    acceleration jumps at LIPM's support exchanges (0.75 m/s^2 measured
+    with PD + DOB, 1.9 with the implicit PD; the planned waist's 3.57 m/s^2
+    shared with the legs and spread by the landing), not at LPM's
+    switches (0.04); >= 10x (18 measured)."""
     lpm = table3["lpm"].metrics["max_com_accel_jump_at_switch_simulated"]
     lipm = table3["lipm"].metrics["max_com_accel_jump_at_switch_simulated"]
-    assert lipm > 1.0
+    assert lipm > 0.5
     assert lipm >= 10 * lpm
+
+
+def test_dob_rejects_a_knee_disturbance(table3):
+    """5 N m on the stance knee from the middle of the second single support
+    of shibuya-table3-lpm (PD + DOB): no fall, all five steps, and over the
+    rest of that support the knee's error moves (against the undisturbed
+    walk) by less than 0.01 of the PD alone's d / (J_n K_p) = 0.68 mrad
+    (0.0004 mrad measured; 0.68 with the DOB off, 2.1 with the implicit PD,
+    in benchmarks/planar_walk.py)."""
+    disturbed = simulate_planar_walk(
+        load_scenario("shibuya-table3-lpm"),
+        PlanarWalkOptions(
+            planner="lpm", record=False, knee_disturbance=KneeDisturbance(5.0)
+        ),
+    ).metrics
+    undisturbed = table3["lpm"].metrics
+    assert not disturbed["fell"]
+    assert disturbed["steps_completed"] == disturbed["steps_planned"] == 5
+    assert disturbed["stance_knee_window_s"] == undisturbed["stance_knee_window_s"]
+    knee = JOINT_NAMES.index(disturbed["stance_knee"])
+    J_n = disturbed["nominal_inertia_kgm2"][knee]
+    pd_alone = 5.0 / (J_n * TABLE_II_KP)
+    shift = disturbed["stance_knee_error_rad"] - undisturbed["stance_knee_error_rad"]
+    assert abs(shift) < 0.01 * pd_alone
 
 
 def test_ft_zmp_is_the_contact_zmp_walking(table3):
@@ -167,7 +200,7 @@ def test_ft_zmp_is_the_contact_zmp_walking(table3):
     0.5 mm RMS (0.13 measured) where both count the same feet (each foot
     above LOADED_FOOT_FORCE or below 1 N); a foot carrying 1-30 N (a rear
     foot about to lift) counts in the truth and not in the measurement,
-    which leaves the RMS over all samples below 5 mm (3.5 measured)."""
+    which leaves the RMS over all samples below 5 mm (3.6 measured)."""
     columns = table3["lpm"].columns
     forces = np.column_stack([columns["force_right"], columns["force_left"]])
     valid = columns["in_contact"] > 0.5

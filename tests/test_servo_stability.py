@@ -9,9 +9,11 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, MatrixGain
 from single_joint import DT, add_rotor, single_joint
 
+from zmpwalk.systems.control.joint_servo import TABLE_II_KV
 from zmpwalk.systems.control.servo_stability import (
     pd_dob_loop_matrix,
     pd_dob_routh_bound,
+    pd_dob_stable_band,
     pd_loop_matrix,
     spectral_radius,
 )
@@ -127,3 +129,23 @@ def test_stable_band_of_inertia_ratios(rho, stable):
     except RuntimeError:  # NaN actuation: diverged.
         error = np.inf
     assert (error < 1e-3) == stable
+
+
+@pytest.mark.parametrize("cutoff", [50.0, 100.0, 300.0])
+@pytest.mark.parametrize("time_step", [5e-4, 1e-3, 2e-3])
+def test_stable_band_ends(cutoff, time_step):
+    """The band of J / J_n against the DOB's cut-off g and the period dt:
+    its lower end is the explicit step's J_n (K_v + g) dt / J = 2 and its
+    upper end the continuous Routh bound, each within 8 % (the sampling
+    moves both, by at most 6.4 % and 7.2 % measured, at g = 300 and
+    dt = 2 ms); a radius just inside each end is below 1, just outside
+    above."""
+    low, high = pd_dob_stable_band(cutoff=cutoff, time_step=time_step)
+    assert low == pytest.approx((TABLE_II_KV + cutoff) * time_step / 2, rel=0.08)
+    routh = pd_dob_routh_bound(cutoff=cutoff)
+    assert high == pytest.approx(routh, rel=0.08)
+    for rho, stable in ((1.01 * low, True), (0.99 * low, False), (0.99 * high, True)):
+        loop = pd_dob_loop_matrix(rho, 1.0, cutoff=cutoff, time_step=time_step)
+        assert (spectral_radius(loop) < 1.0) == stable
+    loop = pd_dob_loop_matrix(1.01 * high, 1.0, cutoff=cutoff, time_step=time_step)
+    assert spectral_radius(loop) > 1.0

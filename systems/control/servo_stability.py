@@ -5,7 +5,7 @@ semi-implicitly: v+ = v + dt tau / J, q+ = q + dt v+. Closed with a servo
 (desired state zero), one period is a linear map of the joint's state, stable
 when its spectral radius is below 1. Three servos:
 
-- PD + DOB (``joint_servo.JointServo``, Shibuya's Table II) with nominal
+- PD + DOB (``joint_servo.PdDobServo``, Shibuya's Table II) with nominal
   inertia J_n: state [q, v, z]. The torque at t_k uses x[k]; the DOB update
   sees x[k+1], because the plant's sampled output ports step first
   (tests/test_joint_servo.py checks this order against Drake's trajectory).
@@ -15,7 +15,10 @@ when its spectral radius is below 1. Three servos:
 
 The continuous PD + DOB loop with J = rho J_n has the characteristic
 polynomial rho s^3 + (g + K_v) s^2 + (K_p + g K_v) s + g K_p; by Routh it is
-stable for rho < ``pd_dob_routh_bound``.
+stable for rho < ``pd_dob_routh_bound``. On the discrete plant the band of
+stable rho (``pd_dob_stable_band``) also has a lower end, where the light
+inertia makes the explicit step diverge; both ends move with the cut-off
+and the period.
 """
 
 import numpy as np
@@ -42,7 +45,7 @@ def pd_dob_loop_matrix(
     Args:
         inertia: J, the inertia the joint drives [kg m^2].
         nominal_inertia: J_n, the servo's [kg m^2].
-        kp [1/s^2], kv [1/s], cutoff [rad/s], time_step [s]: as JointServo.
+        kp [1/s^2], kv [1/s], cutoff [rad/s], time_step [s]: as PdDobServo.
     """
     _, B_m, _, D_m = pd_dob_matrices([nominal_inertia], kp, kv, cutoff, time_step)
     tau = np.array([D_m[0, 0], D_m[0, 1], 1.0])
@@ -77,3 +80,36 @@ def pd_dob_routh_bound(kp=TABLE_II_KP, kv=TABLE_II_KV, cutoff=TABLE_II_CUTOFF):
     """The largest J / J_n of a stable continuous PD + DOB loop (Routh),
     (g + K_v)(K_p + g K_v) / (g K_p); 10 at Table II."""
     return (cutoff + kv) * (kp + cutoff * kv) / (cutoff * kp)
+
+
+def pd_dob_stable_band(
+    kp=TABLE_II_KP,
+    kv=TABLE_II_KV,
+    cutoff=TABLE_II_CUTOFF,
+    time_step=TABLE_II_TIME_STEP,
+    span=1e4,
+    iterations=60,
+):
+    """(low, high): the band of J / J_n in which PD + DOB on Drake's discrete
+    plant is stable, by bisection on the spectral radius of
+    ``pd_dob_loop_matrix`` from J / J_n = 1 (which must be stable) toward
+    1/span and span. An end that reaches its limit stays there.
+    """
+
+    def stable(rho):
+        loop = pd_dob_loop_matrix(rho, 1.0, kp, kv, cutoff, time_step)
+        return spectral_radius(loop) < 1.0
+
+    if not stable(1.0):
+        raise ValueError("PD + DOB is unstable at J = J_n")
+    ends = []
+    for limit in (1.0 / span, span):
+        if stable(limit):
+            ends.append(limit)
+            continue
+        inside, outside = 1.0, limit
+        for _ in range(iterations):
+            middle = np.sqrt(inside * outside)
+            inside, outside = (middle, outside) if stable(middle) else (inside, middle)
+        ends.append(inside)
+    return float(ends[0]), float(ends[1])
