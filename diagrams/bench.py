@@ -6,8 +6,9 @@
    same reference.
 3. The online ConvolutionGenerator inside a Simulator: microseconds per tick,
    net of the reference source and logger it runs with.
-4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor,
-   with and without the Meshcat recording of the replay.
+4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor
+   with Shibuya's PD + DOB (the default) and with Drake's implicit PD, and
+   with the Meshcat recording of the replay.
 """
 
 import time
@@ -159,12 +160,15 @@ def planar_walk() -> list[dict]:
 
     scenario = load_scenario("shibuya-table3-lpm")
     rows = []
-    for record in (False, True):
-        options = PlanarWalkOptions(planner="lpm", record=record, quiet=True)
+    for servo, record in (("pd-dob", False), ("pd", False), ("pd-dob", True)):
+        options = PlanarWalkOptions(
+            planner="lpm", servo=servo, record=record, quiet=True
+        )
         m = simulate_planar_walk(scenario, options).metrics
         rows.append(
             {
-                "walk": f"{scenario.name}, lpm, replay {'on' if record else 'off'}",
+                "walk": f"{scenario.name}, lpm, servo {servo}, "
+                f"replay {'on' if record else 'off'}",
                 "simulated_s": m["simulated_s"],
                 "realtime_factor": m["realtime_factor"],
             }
@@ -188,7 +192,10 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
         ),
         "long_walk": ("a 2000-step walk, against ZmpPlanner.Plan", long_walk),
         "online_tick": ("the online ConvolutionGenerator per tick", online_tick),
-        "planar_walk": ("the planar10 walk, replay off and on", planar_walk),
+        "planar_walk": (
+            "the planar10 walk: PD + DOB and the implicit PD, replay off and on",
+            planar_walk,
+        ),
     }
     values = run_steps(list(steps.values()), quiet=quiet)
     results = dict(zip(steps, values))

@@ -149,3 +149,14 @@ def test_stable_band_ends(cutoff, time_step):
         assert (spectral_radius(loop) < 1.0) == stable
     loop = pd_dob_loop_matrix(1.01 * high, 1.0, cutoff=cutoff, time_step=time_step)
     assert spectral_radius(loop) > 1.0
+
+
+def test_no_band_when_the_cutoff_outruns_the_period():
+    """With the cut-off near the sampling's Nyquist rate (g dt = 3, against
+    pi) the loop is unstable even at J = J_n: the band is (nan, nan); at
+    Table II it is not."""
+    assert np.all(np.isnan(pd_dob_stable_band(cutoff=1500.0, time_step=2e-3)))
+    assert (
+        spectral_radius(pd_dob_loop_matrix(1.0, 1.0, cutoff=1500.0, time_step=2e-3)) > 1
+    )
+    assert not np.any(np.isnan(pd_dob_stable_band()))

@@ -93,7 +93,9 @@ def pd_dob_stable_band(
     """(low, high): the band of J / J_n in which PD + DOB on Drake's discrete
     plant is stable, by bisection on the spectral radius of
     ``pd_dob_loop_matrix`` from J / J_n = 1 (which must be stable) toward
-    1/span and span. An end that reaches its limit stays there.
+    1/span and span. An end that reaches its limit stays there; (nan, nan)
+    if the loop is unstable even at J = J_n (the cut-off too high for the
+    period).
     """
 
     def stable(rho):
@@ -101,7 +103,7 @@ def pd_dob_stable_band(
         return spectral_radius(loop) < 1.0
 
     if not stable(1.0):
-        raise ValueError("PD + DOB is unstable at J = J_n")
+        return float("nan"), float("nan")
     ends = []
     for limit in (1.0 / span, span):
         if stable(limit):
