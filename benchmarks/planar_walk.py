@@ -31,7 +31,7 @@ SCENARIOS = {
     "shibuya-table4-stop": "lpm",
 }
 SERVOS = ("pd-dob", "pd-no-dob", "pd")
-KNEE_TORQUE = 5.0  # N m, the disturbance step
+KNEE_TORQUE = 5.0  # N m, the torque step on the stance knee
 PAYLOAD = 2.0  # kg on the trunk
 
 
