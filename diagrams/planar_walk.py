@@ -78,8 +78,8 @@ class PlanarWalkOptions:
             waist is on the planned CoG, as Shibuya Sec. V sets the LIPM/LPM
             CoG at the waist.
         servo: the joint servo (``joint_servo.SERVO_KINDS``): ``pd-dob``
-            Shibuya's PD + disturbance observer at Table II, ``pd-no-dob`` the same
-            PD without the observer, ``pd`` Drake's implicit PD
+            Shibuya's PD + disturbance observer at Table II, ``pd-no-dob``
+            the same PD without the observer, ``pd`` Drake's implicit PD
             with Table II's numbers as torque gains (and the sag
             feed-forward in the references).
         nominal_inertia: the servo's J_n (``pd-dob``, ``pd-no-dob``):
@@ -89,7 +89,7 @@ class PlanarWalkOptions:
             (``varying_inertia_servo``).
         payload: kg, a point mass on the trunk of the simulated robot (the
             pattern is planned without it).
-        knee_disturbance: KneeDisturbance.
+        knee_disturbance: KneeDisturbance (``planar_disturbance``).
         record: bool, record the Meshcat replay.
         quiet: bool, no progress line.
         plant: MultibodyPlantConfig of the discrete plant: MakePlanar10Plant

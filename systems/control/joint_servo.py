@@ -16,8 +16,8 @@ a_ref[k]: the DOB is an integrator of the PD torque plus a velocity damping
 J_n g. With a constant J_n the servo is therefore a linear system in
 (q_d, v_d, q, v) with one state per joint, and ``PdDobServo`` builds it from
 Drake's ``LinearSystem`` (discrete, period dt): C++ at run time, and
-linearizable with the plant. ``pd-no-dob`` is the same PD alone (g = 0: z stays at
-its initial value, zero unless set).
+linearizable with the plant. ``pd-no-dob`` is the same PD alone (g = 0: z
+stays at its initial value, zero unless set).
 
 With the true inertia J = rho J_n the continuous loop has the characteristic
 polynomial rho s^3 + (g + K_v) s^2 + (K_p + g K_v) s + g K_p, stable for
@@ -35,8 +35,8 @@ and no J_n is stable in both swing and stance.
 
 The torque is applied explicitly, through the plant's actuation port. A plant
 whose actuators have PD gains ignores that port while its desired-state port
-is unconnected (Drake 1.51; measured), so ``pd-dob`` and ``pd-no-dob`` need a plant
-built with ``gains=None`` (``ActuatorGainsFor``). ``pd`` is Drake's
+is unconnected (Drake 1.51; measured), so ``pd-dob`` and ``pd-no-dob`` need
+a plant built with ``gains=None`` (``ActuatorGainsFor``). ``pd`` is Drake's
 implicit PD with Table II's numbers read as torque gains (2500 N m/rad,
 100 N m s/rad), planar10's servo before it had drives: stable for every
 inertia, no integral action (it sags under load unless the references carry

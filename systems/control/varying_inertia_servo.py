@@ -10,8 +10,11 @@ inertia from the plant's state.
 
 The floating-base diagonal is what a joint of a lifted leg drives; a joint
 of the stance leg drives the whole robot, up to 12 times more at the ankle
-(``joint_inertia``). Measured on planar10's walk (``planar_walk``) against a
-constant J_n centred on the walk's range.
+(``joint_inertia``). On planar10's shibuya-table3-lpm walk
+(``benchmarks/planar_walk.py``) it tracks the joints as well as a constant
+J_n centred on the walk's range (0.65 mrad RMS both) and the ZMP a little
+worse (7.7 mm RMS against 6.1), and runs about 4 times slower (a Python
+system evaluating the mass matrix every period).
 """
 
 import numpy as np
