@@ -208,6 +208,10 @@ def test_walk_and_balance_bad_input(args, needle, tmp_path):
             "--no-stabilizer does not apply",
         ),
         (["walk", "--planner", "lpm"], "--planner does not apply to --robot humanoid"),
+        (
+            ["walk", "--servo", "pd", "--knee-disturbance", "5"],
+            "--servo, --knee-disturbance does not apply to --robot humanoid",
+        ),
     ],
 )
 def test_options_of_the_other_robot_are_refused(args, needle, tmp_path, capsys):
@@ -350,6 +354,18 @@ def test_every_option_has_help():
         (["compare", "--preview", "2"], "compare-kim-three-steps-preview-2"),
         (["bench"], "bench"),
         (["bench", "--quick"], "bench-quick"),
+        (
+            (
+                "walk --robot planar10 --servo pd --nominal-inertia mass-matrix "
+                "--payload 2 --knee-disturbance 5"
+            ).split(),
+            "walk-planar10-shibuya-table3-lpm-servo-pd-nominal-inertia-mass-matrix-"
+            "payload-2-knee-disturbance-5",
+        ),
+        (
+            "walk --robot planar10 --servo pd-dob --knee-disturbance 0".split(),
+            "walk-planar10-shibuya-table3-lpm",
+        ),
     ],
 )
 def test_default_results_folder_names_what_differs(argv, folder):
@@ -491,3 +507,20 @@ def test_balance_zmp_step_writes_the_reference_and_measured_zmp(tmp_path):
     assert metrics["zmp_step_undershoot_m"] > 0.0
     ran = load_options(out / "options.yaml", BalanceOptions())
     assert ran.excite == "zmp-step" and ran.zmp_control and not ran.attitude_control
+
+
+def test_planar10_servo_flags_set_the_walk_options():
+    """--servo, --nominal-inertia, --payload and --knee-disturbance land in
+    PlanarWalkOptions; the knee step keeps its default support."""
+    from zmpwalk.diagrams.command_options import walk_options
+
+    args = make_parser().parse_args(
+        "walk --robot planar10 --servo pd-no-dob --nominal-inertia mass-matrix "
+        "--payload 1.5 --knee-disturbance -3".split()
+    )
+    options, defaults = walk_options(args)
+    assert (options.servo, options.nominal_inertia) == ("pd-no-dob", "mass-matrix")
+    assert options.payload == 1.5
+    assert options.knee_disturbance.torque == -3.0
+    assert options.knee_disturbance.step == defaults.knee_disturbance.step
+    assert defaults.servo == "pd-dob" and defaults.payload == 0.0
