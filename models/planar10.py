@@ -47,7 +47,12 @@ from zmpwalk.models.contact import (
     Sole,
     point_contact_scene_graph_config,
 )
-from zmpwalk.models.planar10_actuators import TABLE_II_GAINS, Planar10Drive, SetDrives
+from zmpwalk.models.planar10_actuators import (
+    TABLE_II_GAINS,
+    Planar10Drive,
+    ReadDrive,
+    SetDrives,
+)
 from zmpwalk.models.planar10_contact import AddSoleContact, Planar10Contact
 
 MODEL_FILE = Path(__file__).with_name("planar10.sdf")
@@ -83,7 +88,7 @@ CONTACT_SPHERE_RADIUS = 0.005
 SOLE = Sole(heel=HEEL_OFFSET, toe=TOE_OFFSET, width=SOLE_WIDTH)
 # Sole corner points in the foot frame (origin on the ankle axis).
 SOLE_CORNERS_F = SOLE.corners_F(height=-ANKLE_HEIGHT)
-DRIVE = Planar10Drive()  # every pitch joint's geared motor (planar10_actuators).
+DRIVE = ReadDrive(MODEL_FILE)  # every pitch joint's geared motor, from the file.
 
 
 @dataclass

@@ -110,7 +110,10 @@ def test_plant_gravity_is_the_shared_gravity(standing_plant):
 
 
 def test_model_file_loads_with_a_fresh_parser():
-    """The SDF loads alone (free trunk, six actuators) and is plain SDFormat."""
+    """The SDF loads alone (free trunk, six actuators) and is SDFormat: its
+    only Drake elements are the drives' drake:rotor_inertia and
+    drake:gear_ratio, custom elements in a declared namespace, which other
+    SDFormat tools skip."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, 1e-3)
     (model_instance,) = Parser(plant).AddModels(str(MODEL_FILE))
@@ -121,10 +124,15 @@ def test_model_file_loads_with_a_fresh_parser():
     assert plant.CalcTotalMass(plant.CreateDefaultContext()) == pytest.approx(
         TOTAL_MASS, abs=1e-9
     )
-    # Other tools: a single SDF model, no Drake-only (namespaced) elements.
+    # Other tools: a single SDF model; namespaced elements only for the drives
+    # (ElementTree resolves a declared prefix to {namespace}name).
     root = ET.parse(MODEL_FILE).getroot()
     assert root.tag == "sdf" and len(root.findall("model")) == 1
-    assert all(":" not in element.tag for element in root.iter())
+    custom = {element.tag for element in root.iter() if "}" in element.tag}
+    assert custom == {
+        "{http://drake.mit.edu}rotor_inertia",
+        "{http://drake.mit.edu}gear_ratio",
+    }
 
 
 def test_actuators_gains_and_contact_geometry(standing_plant):

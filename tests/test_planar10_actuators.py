@@ -3,19 +3,18 @@ the trunk payload of the model."""
 
 import numpy as np
 import pytest
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
 
 from zmpwalk.models.planar10 import (
     DRIVE,
+    JOINT_NAMES,
+    MODEL_FILE,
     MakePlanar10Plant,
     SetPlanar10Posture,
     standing_posture,
 )
-from zmpwalk.models.planar10_actuators import (
-    CSF20_WAVE_GENERATOR_INERTIA,
-    HARMONIC_DRIVE_RATIO,
-    RE40_ROTOR_INERTIA,
-    Planar10Drive,
-)
+from zmpwalk.models.planar10_actuators import Planar10Drive, ReadDrive
 
 
 def _plant(**kwargs):
@@ -25,13 +24,42 @@ def _plant(**kwargs):
     return plant, robot, context
 
 
-def test_reflected_inertia_is_ratio_squared_times_rotor():
-    """N^2 (J_rotor + J_wave generator) = 160^2 x 3.35e-5 = 0.8576 kg m^2."""
-    drive = Planar10Drive()
-    assert drive.rotor_inertia == RE40_ROTOR_INERTIA + CSF20_WAVE_GENERATOR_INERTIA
-    assert drive.gear_ratio == HARMONIC_DRIVE_RATIO == 160.0
-    assert drive.reflected_inertia() == pytest.approx(160.0**2 * 3.35e-5, rel=1e-12)
-    assert DRIVE == drive
+def test_the_file_holds_the_catalogue_drive():
+    """planar10.sdf's drive is the RE 40's rotor (1.42e-5 kg m^2) plus the
+    CSF-20's wave generator (1.93e-5) at 160:1, N^2 J_r = 0.8576 kg m^2;
+    Drake's parser alone (no AddPlanar10) gives it to each joint's actuator."""
+    assert DRIVE == ReadDrive(MODEL_FILE)
+    assert DRIVE.rotor_inertia == pytest.approx(1.42e-5 + 1.93e-5, rel=1e-12)
+    assert DRIVE.gear_ratio == 160.0
+    assert DRIVE.reflected_inertia() == pytest.approx(0.8576, rel=1e-12)
+    plant = MultibodyPlant(1e-3)
+    Parser(plant).AddModels(str(MODEL_FILE))
+    plant.Finalize()
+    for name in JOINT_NAMES:
+        actuator = plant.GetJointActuatorByName(name)
+        assert actuator.default_rotor_inertia() == DRIVE.rotor_inertia
+        assert actuator.default_gear_ratio() == DRIVE.gear_ratio
+
+
+def test_a_joint_without_drive_is_refused(tmp_path):
+    """ReadDrive names a revolute joint that lacks drake:gear_ratio, and
+    refuses joints whose drives differ."""
+    text = MODEL_FILE.read_text()
+    missing = tmp_path / "missing.sdf"
+    missing.write_text(text.replace("<drake:gear_ratio>160</drake:gear_ratio>", "", 1))
+    with pytest.raises(ValueError, match="left_hip_pitch has no drive"):
+        ReadDrive(missing)
+    different = tmp_path / "different.sdf"
+    different.write_text(
+        text.replace(
+            "<drake:gear_ratio>160</drake:gear_ratio>",
+            "<drake:gear_ratio>100</drake:gear_ratio>",
+            1,
+        )
+    )
+    with pytest.raises(ValueError, match="drives differ"):
+        ReadDrive(different)
+    assert Planar10Drive(1e-5, 100.0).reflected_inertia() == pytest.approx(0.1)
 
 
 def test_drives_add_their_reflected_inertia_to_the_joints_only():
