@@ -39,7 +39,7 @@ from zmpwalk.models.planar10 import (
     Planar10Posture,
     SetPlanar10Posture,
 )
-from zmpwalk.models.planar10_actuators import Planar10Drive
+from zmpwalk.models.planar10_actuators import Planar10Drive, ReadDrive
 from zmpwalk.models.planar10_contact import Planar10Contact
 
 __all__ = [
@@ -59,6 +59,7 @@ __all__ = [
     "Planar10",
     "Planar10Contact",
     "Planar10Drive",
+    "ReadDrive",
     "Planar10Posture",
     "SetHumanoidPosture",
     "SetPlanar10Posture",

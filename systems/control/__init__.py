@@ -49,6 +49,7 @@ from zmpwalk.systems.control.joint_servo import (
 from zmpwalk.systems.control.servo_stability import (
     pd_dob_loop_matrix,
     pd_dob_routh_bound,
+    pd_dob_stable_band,
     pd_loop_matrix,
     spectral_radius,
 )
@@ -122,6 +123,7 @@ __all__ = [
     "pd_dob_loop_matrix",
     "pd_dob_matrices",
     "pd_dob_routh_bound",
+    "pd_dob_stable_band",
     "pd_loop_matrix",
     "spectral_radius",
 ]
