@@ -134,7 +134,7 @@ def table3():
 def test_table3_walks_track_the_plan(table3, planner, rms_bound):
     """Table III's four strides, LPM and LIPM, with the default servo (PD +
     DOB): no fall, all five steps, the planned distance walked at the feet
-    within 1 cm (0.1 mm short measured);
+    within 1 cm (1 mm measured);
     over the walking window the F/T ZMP tracks the plan within the bound
     (6.1 and 13.8 mm measured, the goal is 1.5 cm; LIPM's instantaneous
     exchanges throw the stiffer servo's ZMP up to 6 cm past the new stance
