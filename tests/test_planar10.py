@@ -4,6 +4,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from planar10_standing import standing_simulator
 from pydrake.geometry import Role
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.parsing import Parser
@@ -228,17 +229,9 @@ def test_unreachable_posture_raises():
 
 def test_stands_with_pd_holding_the_posture():
     """1 s standing at z_s = 0.55 m: no fall, CoM within 5 mm, sum F_z = m g."""
-    builder, plant, _, robot = MakePlanar10Plant()
-    posture = standing_posture(0.55, -0.05, 0.05)
-    source = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
-    builder.Connect(
-        source.get_output_port(),
-        plant.get_desired_state_input_port(robot.model_instance),
+    simulator, plant, robot, plant_context = standing_simulator(
+        standing_posture(0.55, -0.05, 0.05)
     )
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    plant_context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    SetPlanar10Posture(plant, plant_context, robot, posture)
     p_WCom_initial = plant.CalcCenterOfMassPositionInWorld(plant_context)
     simulator.AdvanceTo(1.0)
 

@@ -3,16 +3,10 @@ the sole's vertical stiffness that the planned sole sink uses."""
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.primitives import ConstantVectorSource
+from planar10_standing import standing_simulator
 
 from zmpwalk.models.contact import GRAVITY, GROUND_HEIGHT
-from zmpwalk.models.planar10 import (
-    ANKLE_HEIGHT,
-    MakePlanar10Plant,
-    SetPlanar10Posture,
-    standing_posture,
-)
+from zmpwalk.models.planar10 import ANKLE_HEIGHT, standing_posture
 from zmpwalk.models.planar10_contact import SOLE_SPHERES, Planar10Contact
 
 
@@ -29,16 +23,9 @@ def test_standing_soles_sink_by_their_load_over_the_stiffness():
     sole sits below the ground by its share of the weight over
     foot_stiffness (Hunt-Crossley at rest: F = k x): the two sinks add up
     to m g / foot_stiffness (0.94 mm) within 5 % (2.6 % short measured)."""
-    builder, plant, _, robot = MakePlanar10Plant()
-    posture = standing_posture(0.55, -0.05, 0.05)
-    source = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
-    builder.Connect(
-        source.get_output_port(),
-        plant.get_desired_state_input_port(robot.model_instance),
+    simulator, plant, robot, context = standing_simulator(
+        standing_posture(0.55, -0.05, 0.05)
     )
-    simulator = Simulator(builder.Build())
-    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    SetPlanar10Posture(plant, context, robot, posture)
     simulator.AdvanceTo(1.0)
     sinks = []
     for foot in robot.sole.values():
