@@ -117,8 +117,8 @@ def main():
     for servo, value in shift.items():
         print(
             f"| {servo} | {results[(lpm, servo, 'knee')]['fell']} "
-            f"| {value * 1e3:.3f} | {value / shift['pd-no-dob']:.3f} "
-            f"| {value / shift['pd']:.3f} |"
+            f"| {value * 1e3:.4f} | {value / shift['pd-no-dob']:.4f} "
+            f"| {value / shift['pd']:.4f} |"
         )
 
 
