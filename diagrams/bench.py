@@ -8,7 +8,8 @@
    net of the reference source and logger it runs with.
 4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor
    with Shibuya's PD + DOB (the default) and with Drake's implicit PD, and
-   with the Meshcat recording of the replay.
+   with the Meshcat recording of the replay; per wall and per CPU second
+   (the process's, which the other loads on the machine change less).
 """
 
 import time
@@ -171,6 +172,7 @@ def planar_walk() -> list[dict]:
                 f"replay {'on' if record else 'off'}",
                 "simulated_s": m["simulated_s"],
                 "realtime_factor": m["realtime_factor"],
+                "cpu_realtime_factor": m["cpu_realtime_factor"],
             }
         )
     return rows
@@ -231,11 +233,13 @@ def _tables(results: dict) -> str:
         f"| source + logger alone | {g(tick['source_and_logger_us_per_tick'])} |",
         f"| generator (difference) | {g(tick['generator_us_per_tick'])} |",
         "",
-        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor |",
-        "|---|---:|---:|",
+        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor "
+        "| per CPU second |",
+        "|---|---:|---:|---:|",
     ]
     for r in results["planar_walk"]:
         lines.append(
-            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x |"
+            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x "
+            f"| {g(r['cpu_realtime_factor'])}x |"
         )
     return "\n".join(lines)

@@ -79,10 +79,12 @@ def joint_errors(h, t, state) -> np.ndarray:
     )
 
 
-def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
+def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
     (PlanarWalkHandles): ``logs`` name -> VectorLog, the fall detector, the
-    simulated and wall time (s) and the replay's HTML or None."""
+    simulated time (s), ``times`` (wall, CPU) seconds the simulation took
+    (the CPU time of this process, which other loads on the machine change
+    less) and the replay's HTML or None."""
     t = logs["state"].sample_times()
     state = logs["state"].data().T
     plant, robot = h.plant, h.robot
@@ -179,7 +181,8 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         "rms_joint_error_rad": _rms(errors),
         "max_joint_error_rad": float(np.abs(errors).max()) if errors.size else None,
         "simulated_s": simulated,
-        "realtime_factor": simulated / wall,
+        "realtime_factor": simulated / times[0],
+        "cpu_realtime_factor": simulated / times[1],
     }
     figures = {
         "walk.png": planar_walk_figure(

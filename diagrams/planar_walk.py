@@ -16,6 +16,7 @@ options (``planar_log``).
 """
 
 import dataclasses
+import time
 
 import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
@@ -318,6 +319,7 @@ def simulate_planar_walk(
 
     detector = FallDetector(trunk_pose, FALL_HEIGHT, FALL_TILT)
     simulator.set_monitor(detector)
+    cpu = time.process_time()
     simulated, wall, replay = simulate_recorded(
         simulator,
         h.plan.duration,
@@ -328,4 +330,7 @@ def simulate_planar_walk(
         options.quiet,
     )
     logs = {name: log.FindLog(context) for name, log in h.logs.items()}
-    return planar_walk_result(scenario, h, logs, detector, simulated, wall, replay)
+    cpu = time.process_time() - cpu
+    return planar_walk_result(
+        scenario, h, logs, detector, simulated, (wall, cpu), replay
+    )
