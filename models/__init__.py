@@ -38,10 +38,11 @@ from zmpwalk.models.planar10 import (
     AddPlanar10,
     MakePlanar10Plant,
     Planar10,
-    Planar10Contact,
     Planar10Posture,
     SetPlanar10Posture,
 )
+from zmpwalk.models.planar10_actuators import Planar10Drive, ReadDrive
+from zmpwalk.models.planar10_contact import Planar10Contact
 from zmpwalk.models.robot_file import (
     RobotFile,
     RobotFileError,
@@ -66,6 +67,8 @@ __all__ = [
     "MakePlanar10Plant",
     "Planar10",
     "Planar10Contact",
+    "Planar10Drive",
+    "ReadDrive",
     "Planar10Posture",
     "RobotFile",
     "RobotFileError",

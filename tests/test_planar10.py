@@ -4,6 +4,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from planar10_standing import standing_simulator
 from pydrake.geometry import Role
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.parsing import Parser
@@ -110,7 +111,10 @@ def test_plant_gravity_is_the_shared_gravity(standing_plant):
 
 
 def test_model_file_loads_with_a_fresh_parser():
-    """The SDF loads alone (free trunk, six actuators) and is plain SDFormat."""
+    """The SDF loads alone (free trunk, six actuators) and is SDFormat: its
+    only Drake elements are the drives' drake:rotor_inertia and
+    drake:gear_ratio, custom elements in a declared namespace, which other
+    SDFormat tools skip."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, 1e-3)
     (model_instance,) = Parser(plant).AddModels(str(MODEL_FILE))
@@ -121,10 +125,15 @@ def test_model_file_loads_with_a_fresh_parser():
     assert plant.CalcTotalMass(plant.CreateDefaultContext()) == pytest.approx(
         TOTAL_MASS, abs=1e-9
     )
-    # Other tools: a single SDF model, no Drake-only (namespaced) elements.
+    # Other tools: a single SDF model; namespaced elements only for the drives
+    # (ElementTree resolves a declared prefix to {namespace}name).
     root = ET.parse(MODEL_FILE).getroot()
     assert root.tag == "sdf" and len(root.findall("model")) == 1
-    assert all(":" not in element.tag for element in root.iter())
+    custom = {element.tag for element in root.iter() if "}" in element.tag}
+    assert custom == {
+        "{http://drake.mit.edu}rotor_inertia",
+        "{http://drake.mit.edu}gear_ratio",
+    }
 
 
 def test_actuators_gains_and_contact_geometry(standing_plant):
@@ -220,17 +229,9 @@ def test_unreachable_posture_raises():
 
 def test_stands_with_pd_holding_the_posture():
     """1 s standing at z_s = 0.55 m: no fall, CoM within 5 mm, sum F_z = m g."""
-    builder, plant, _, robot = MakePlanar10Plant()
-    posture = standing_posture(0.55, -0.05, 0.05)
-    source = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
-    builder.Connect(
-        source.get_output_port(),
-        plant.get_desired_state_input_port(robot.model_instance),
+    simulator, plant, robot, plant_context = standing_simulator(
+        standing_posture(0.55, -0.05, 0.05)
     )
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    plant_context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    SetPlanar10Posture(plant, plant_context, robot, posture)
     p_WCom_initial = plant.CalcCenterOfMassPositionInWorld(plant_context)
     simulator.AdvanceTo(1.0)
 

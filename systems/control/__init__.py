@@ -1,4 +1,5 @@
-"""Control: Kaynov's decoupled stabilizer and its design, the joint servo and
+"""Control: Kaynov's decoupled stabilizer and its design, the joint servo
+(Shibuya's PD + disturbance observer), the joint inertia it must cover and
 its stability.
 
 Inside the library import from the exact module; this package re-exports the
@@ -26,6 +27,12 @@ from zmpwalk.systems.control.compliant_ankle import (
     KaynovPrintedModel,
     LinearizeCompliantAnkle,
 )
+from zmpwalk.systems.control.joint_inertia import (
+    HeldFootInertia,
+    JointInertiaRange,
+    NominalJointInertia,
+    WalkJointInertiaRange,
+)
 from zmpwalk.systems.control.joint_servo import (
     DEFAULT_SERVO,
     SERVO_KINDS,
@@ -36,13 +43,13 @@ from zmpwalk.systems.control.joint_servo import (
     ActuatorGainsFor,
     AddJointServo,
     JointControl,
-    JointServo,
-    NominalJointInertia,
+    PdDobServo,
     pd_dob_matrices,
 )
 from zmpwalk.systems.control.servo_stability import (
     pd_dob_loop_matrix,
     pd_dob_routh_bound,
+    pd_dob_stable_band,
     pd_loop_matrix,
     spectral_radius,
 )
@@ -61,6 +68,10 @@ from zmpwalk.systems.control.time_scale import (
     DoublePendulumLinearModel,
     FrequencyRatio,
     LinearizeDoubleInvertedPendulum,
+)
+from zmpwalk.systems.control.varying_inertia_servo import (
+    MassMatrixDiagonal,
+    VaryingInertiaServo,
 )
 
 __all__ = [
@@ -93,7 +104,12 @@ __all__ = [
     "DoublePendulumLinearModel",
     "FrequencyRatio",
     "JointControl",
-    "JointServo",
+    "HeldFootInertia",
+    "JointInertiaRange",
+    "MassMatrixDiagonal",
+    "PdDobServo",
+    "VaryingInertiaServo",
+    "WalkJointInertiaRange",
     "KaynovPrintedModel",
     "LinearizeCompliantAnkle",
     "LinearizeDoubleInvertedPendulum",
@@ -103,6 +119,7 @@ __all__ = [
     "pd_dob_loop_matrix",
     "pd_dob_matrices",
     "pd_dob_routh_bound",
+    "pd_dob_stable_band",
     "pd_loop_matrix",
     "spectral_radius",
 ]
