@@ -263,7 +263,8 @@ def humanoid_fall_detector(h: HumanoidDiagram) -> FallDetector:
         z = X.rotation().matrix()[2, 2]
         return X.translation()[2], float(np.arccos(min(1.0, max(-1.0, z))))
 
-    return FallDetector(trunk_pose, FALL_HEIGHT, FALL_TILT)
+    period = h.options.stabilizer_params.period
+    return FallDetector(trunk_pose, FALL_HEIGHT, FALL_TILT, check_period=period)
 
 
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:

@@ -3,6 +3,17 @@ and the balance test's BalanceOptions build on HumanoidLoopOptions), and
 the settings they imply: the standing time, and the options as a run uses
 them (``options_as_run``), which is what a run writes to options.yaml.
 
+The sensors deliver at the control period (``options_as_run``), sampled
+half a plant step before the controller's tick, and the attitude estimator
+reads the IMU a quarter step before it. At each time the plant's step runs
+first (its output ports are sampled), then the discrete updates, which read
+the other systems' state from before that time; an update between two plant
+steps reads the last step's outputs, however the event times round (an
+update meant to coincide with a plant step can fall a rounding error before
+it, and read the step before). The stabilizer then reads the F/T ZMP of the
+last plant step's forces, as it read the 1 kHz sensors, and the IMU up to
+that step; the log shows what the stabilizer read.
+
 A run stands first for the attitude estimator's ``alignment_delay`` (3 s,
 the start-up) and ``alignment_time`` (1 s, the IMU's static alignment):
 ``standing_time``. The simulation puts the robot down with undeflected
@@ -14,13 +25,16 @@ of the attitude estimate). The attitude loop starts when the alignment ends.
 """
 
 import dataclasses
+import math
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 
+from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.systems.control.stabilizer import StabilizerParams
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.imu_noise import ImuNoiseParams, TypicalMemsImuNoise
+from zmpwalk.systems.sensors.noise import white_noise_density
 
 # rad/s, the attitude filter's accelerometer gain. An acceleration a of the
 # chest leaks into the estimate as about (kp / w) a / g: in the 0.1 Hz ankle
@@ -43,18 +57,22 @@ class HumanoidLoopOptions:
             and the stabilizer assume (model error).
         payload: kg, point mass at the trunk CoM (model error).
         sensor_noise: bool; on, the sensors of ``ft_sensor`` and
-            ``imu_noise``; off, ideal ones (no noise, no bias) at the same
-            periods and ranges (``options_as_run``).
+            ``imu_noise``; off, ideal ones (no noise, no bias) with the same
+            ranges (``options_as_run``).
         seed: int, the noise seed of both sensors (it replaces theirs).
         record: bool, record the Meshcat replay.
         quiet: bool, no progress line.
         plant: MultibodyPlantConfig of the discrete plant (time_step s,
             contact approximation).
-        ft_sensor: FootWrenchSensorParams of the ankle F/T sensors.
+        ft_sensor: FootWrenchSensorParams of the ankle F/T sensors (0.5 N and
+            0.05 N m per sample at 1 kHz); its period and offset are set
+            from the control period and the plant's step.
         imu_noise: ImuNoiseParams of the chest IMU (a MEMS IMU,
-            TypicalMemsImuNoise).
+            TypicalMemsImuNoise); its period, offset and integration step
+            are set likewise.
         attitude_estimator: AttitudeEstimatorParams; its alignment_delay and
-            alignment_time make ``standing_time`` (module docstring).
+            alignment_time make ``standing_time`` (module docstring); its
+            period and offset are set likewise.
         stabilizer_params: StabilizerParams of both loops; its period, its
             two switches and its attitude_start_time are set from the control
             period, ``zmp_control``, ``attitude_control`` and
@@ -75,7 +93,8 @@ class HumanoidLoopOptions:
     )
     ft_sensor: FootWrenchSensorParams = dataclasses.field(
         default_factory=lambda: FootWrenchSensorParams(
-            force_noise_std=0.5, torque_noise_std=0.05
+            force_noise_density=white_noise_density(0.5, 1e-3),
+            torque_noise_density=white_noise_density(0.05, 1e-3),
         )
     )
     imu_noise: ImuNoiseParams = dataclasses.field(default_factory=TypicalMemsImuNoise)
@@ -111,24 +130,49 @@ def stabilizer_on(options: HumanoidLoopOptions) -> dict:
 def options_as_run(options: HumanoidLoopOptions, period: float):
     """``options`` (of any subclass) as a run at the control ``period`` (s)
     uses them: the sensors seeded with ``seed`` and ideal when
-    ``sensor_noise`` is off; the stabilizer's period, switches and
-    attitude_start_time set. Applying it twice changes nothing."""
-    ft = dataclasses.replace(options.ft_sensor, seed=options.seed)
-    imu = dataclasses.replace(options.imu_noise, seed=options.seed)
+    ``sensor_noise`` is off, sampled at the control period (module
+    docstring); the stabilizer's period, switches and attitude_start_time
+    set. Applying it twice changes nothing.
+
+    Raises:
+        OptionsError: when the control period is not a multiple of the
+            plant's step (the samples would not fall between plant steps).
+    """
+    step = options.plant.time_step
+    steps = period / step
+    if round(steps) < 1 or not math.isclose(steps, round(steps), rel_tol=1e-9):
+        raise OptionsError(
+            f"plant time_step {step:g} s: the control period {period:g} s must "
+            "be a multiple of it"
+        )
+    sample = period - 0.5 * step
+    ft = dataclasses.replace(
+        options.ft_sensor, seed=options.seed, period=period, offset=sample
+    )
+    imu = dataclasses.replace(
+        options.imu_noise,
+        seed=options.seed,
+        period=period,
+        offset=sample,
+        integration_step=step,
+    )
+    estimator = dataclasses.replace(
+        options.attitude_estimator, period=period, offset=period - 0.25 * step
+    )
     if not options.sensor_noise:
         ft = dataclasses.replace(
             ft,
-            force_noise_std=0.0,
-            torque_noise_std=0.0,
+            force_noise_density=0.0,
+            torque_noise_density=0.0,
             bias_right=[0.0] * 6,
             bias_left=[0.0] * 6,
         )
         imu = dataclasses.replace(
             imu,
-            gyro_noise_std=0.0,
+            gyro_noise_density=0.0,
             gyro_bias=[0.0] * 3,
             gyro_bias_random_walk=0.0,
-            accel_noise_std=0.0,
+            accel_noise_density=0.0,
             accel_bias=[0.0] * 3,
         )
     stabilizer = dataclasses.replace(
@@ -139,5 +183,9 @@ def options_as_run(options: HumanoidLoopOptions, period: float):
         attitude_start_time=standing_time(options),
     )
     return dataclasses.replace(
-        options, ft_sensor=ft, imu_noise=imu, stabilizer_params=stabilizer
+        options,
+        ft_sensor=ft,
+        imu_noise=imu,
+        attitude_estimator=estimator,
+        stabilizer_params=stabilizer,
     )

@@ -52,7 +52,11 @@ from zmpwalk.systems.pattern.walking_pattern import (
     WalkingPatternOptions,
     walking_window,
 )
-from zmpwalk.systems.planning.contact_schedule import SINGLE, ContactSchedule
+from zmpwalk.systems.planning.contact_schedule import (
+    SINGLE,
+    ContactSchedule,
+    ContactScheduleTrajectory,
+)
 from zmpwalk.systems.planning.scenario import Scenario, require_feet_apart
 from zmpwalk.systems.planning.swing_foot import SwingFootTrajectory
 from zmpwalk.systems.planning.zmp_reference import ZmpReference, ZmpReferenceSource
@@ -101,8 +105,9 @@ class HumanoidWalkHandles(HumanoidDiagram):
 
 def _AddWalkPattern(builder, scenario, options, q0, X_WPelvis0):
     """The pattern stage: plans the walk (``walking_pattern``) and adds the
-    systems that publish it. Returns (the ZMP reference source, the CoM
-    port, the desired-state port of the leg motors, the WalkingPattern)."""
+    systems that publish it. Returns (the ZMP reference port, the contact
+    schedule port, the CoM port, the desired-state port of the leg motors,
+    the WalkingPattern)."""
     period, z_c = scenario.dt, scenario.com_height
     nominal = HumanoidParams()
     reference = ZmpReference.FromScenario(scenario)
@@ -110,27 +115,27 @@ def _AddWalkPattern(builder, scenario, options, q0, X_WPelvis0):
     pattern_options = dataclasses.replace(options.pattern, generator=options.generator)
     pattern = PlanWalkingPattern(reference, period, z_c, ik, nominal, pattern_options)
     n_preview = int(round(pattern_options.preview / period))
-    online = options.generator in ONLINE_METHODS
+    if options.generator not in ONLINE_METHODS:
+        # Everything is planned: C++ sources, exact at the control samples.
+        sources = {
+            "zmp_reference": PiecewisePolynomial.FirstOrderHold(
+                pattern.t, reference.Evaluate(pattern.t).T
+            ),
+            "contact_schedule": ContactScheduleTrajectory(reference.schedule, period),
+            "com_pattern": PiecewisePolynomial.FirstOrderHold(
+                pattern.t, pattern.p_WCom().T
+            ),
+            "joint_pattern": pattern.JointStateTrajectory(),
+        }
+        ports = [
+            builder.AddNamedSystem(name, TrajectorySource(trajectory)).get_output_port()
+            for name, trajectory in sources.items()
+        ]
+        return (*ports, pattern)
     source = builder.AddNamedSystem(
         "zmp_reference",
-        ZmpReferenceSource(
-            reference,
-            period,
-            n_preview if online else 0,
-            pattern.generator_zmp if online else None,
-        ),
+        ZmpReferenceSource(reference, period, n_preview, pattern.generator_zmp),
     )
-    if not online:
-        com = builder.AddNamedSystem(
-            "com_pattern",
-            TrajectorySource(
-                PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.p_WCom().T)
-            ),
-        )
-        joints = builder.AddNamedSystem(
-            "joint_pattern", TrajectorySource(pattern.JointStateTrajectory())
-        )
-        return source, com.get_output_port(), joints.get_output_port(), pattern
     generator = builder.AddNamedSystem(
         "com_generator",
         ConvolutionGenerator(
@@ -177,7 +182,13 @@ def _AddWalkPattern(builder, scenario, options, q0, X_WPelvis0):
     joints = builder.AddNamedSystem("joint_pattern", Adder(2, N_JOINT_STATE))
     builder.Connect(ik_system.get_desired_state_output_port(), joints.get_input_port(0))
     builder.Connect(feedforward.get_output_port(), joints.get_input_port(1))
-    return source, generator.get_com_output_port(), joints.get_output_port(), pattern
+    return (
+        source.get_zmp_ref_output_port(),
+        source.get_contact_schedule_output_port(),
+        generator.get_com_output_port(),
+        joints.get_output_port(),
+        pattern,
+    )
 
 
 def MakeHumanoidWalkDiagram(
@@ -208,10 +219,9 @@ def MakeHumanoidWalkDiagram(
     q0, X_WPelvis0 = half_sitting_posture(
         HumanoidParams(), com_height=z_c, foot_separation=scenario.foot_separation
     )
-    source, com_port, desired_state, pattern = _AddWalkPattern(
+    zmp_ref, schedule, com_port, desired_state, pattern = _AddWalkPattern(
         builder, scenario, options, q0, X_WPelvis0
     )
-    zmp_ref = source.get_zmp_ref_output_port()
     imu_acceleration = builder.AddNamedSystem(
         "imu_planned_acceleration_pattern",
         TrajectorySource(
@@ -227,10 +237,7 @@ def MakeHumanoidWalkDiagram(
         desired_state,
         imu_acceleration.get_output_port(),
     )
-    extra = {
-        "com_ref": com_port,
-        "schedule": source.get_contact_schedule_output_port(),
-    }
+    extra = {"com_ref": com_port, "schedule": schedule}
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref, period, extra)
     name = f"humanoid_walk_{scenario.name}"
     posture, duration = (q0, X_WPelvis0), pattern.schedule.duration

@@ -74,17 +74,27 @@ def com_and_velocity(plant, context):
 class FallDetector:
     """Ends a simulation when the robot falls: the trunk below ``min_height``
     (m) or tilted past ``max_tilt`` (rad). ``trunk_pose(context)`` gives the
-    trunk's (height, tilt) from the root context."""
+    trunk's (height, tilt) from the root context. As the simulator's
+    monitor it is called after every step but looks only every
+    ``check_period`` (s; 0: every step): a fall takes far longer than a
+    control period."""
 
     trunk_pose: object
     min_height: float
     max_tilt: float
     fall_time: float | None = None
+    check_period: float = 0.0
+    next_check: float = dataclasses.field(default=0.0, repr=False)
 
     def __call__(self, root_context):
+        t = root_context.get_time()
+        if t < self.next_check:
+            return EventStatus.Succeeded()
+        # A millionth of a period early counts (the simulator's rounding).
+        self.next_check = t + self.check_period * (1.0 - 1e-6)
         height, tilt = self.trunk_pose(root_context)
         if height < self.min_height or abs(tilt) > self.max_tilt:
-            self.fall_time = root_context.get_time()
+            self.fall_time = t
             return EventStatus.ReachedTermination(None, "the robot fell")
         return EventStatus.Succeeded()
 

@@ -1,6 +1,8 @@
 """Tests of the attitude estimator (zmpwalk.systems.sensors.attitude_estimator),
 fed through the IMU noise model."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -27,12 +29,13 @@ from zmpwalk.systems.sensors.attitude_estimator import (
     AttitudeEstimatorParams,
 )
 from zmpwalk.systems.sensors.imu_noise import (
-    ImuNoise,
+    AddImuNoise,
     ImuNoiseParams,
     TypicalMemsImuNoise,
 )
 
-PERIOD = 1e-3  # s, IMU and estimator period
+PERIOD = 1e-3  # s, the readings' step: the IMU's integration step
+PERIODS = [1e-3, 5e-3]  # s, IMU and estimator periods (5 ms: the walk's)
 STAND = 2.0  # s of standing still before the synthetic walk
 
 
@@ -86,36 +89,62 @@ def _ideal_imu(t, positions, h=1e-4):
     return np.vstack([w_S, f_S]), np.array([roll, pitch])
 
 
-def _run_estimator(readings, times, noise_params, estimator_params):
-    """Feeds ideal readings (6, n) at `times` through ImuNoise and
-    AttitudeEstimator; returns the logged [roll, pitch] (n, 2) and the
-    accelerometer samples (n, 3)."""
+def _timed(noise_params, estimator_params, period):
+    """The two params at ``period`` (s) as the humanoid's runs time them
+    (``humanoid_options``): the IMU integrates at PERIOD and delivers half
+    an integration step before each tick, the estimator reads it a quarter
+    step before it."""
+    noise = dataclasses.replace(
+        noise_params,
+        period=period,
+        offset=period - 0.5 * PERIOD,
+        integration_step=PERIOD,
+    )
+    estimator = dataclasses.replace(
+        estimator_params, period=period, offset=period - 0.25 * PERIOD
+    )
+    return noise, estimator
+
+
+def _run_estimator(readings, times, noise_params, estimator_params, period=PERIOD):
+    """Feeds ideal readings (6, n) at `times` (every PERIOD) through the IMU
+    (``AddImuNoise``) and AttitudeEstimator, both at ``period``; returns the
+    [roll, pitch] logged every ``period`` (m, 2)."""
+    noise_params, estimator_params = _timed(noise_params, estimator_params, period)
     builder = DiagramBuilder()
     source = builder.AddSystem(
         TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, readings))
     )
     demux = builder.AddSystem(Demultiplexer([3, 3]))
-    noise = builder.AddSystem(ImuNoise(noise_params))
-    estimator = builder.AddSystem(AttitudeEstimator(estimator_params))
     builder.Connect(source.get_output_port(), demux.get_input_port())
-    builder.Connect(demux.get_output_port(0), noise.get_angular_velocity_input_port())
-    builder.Connect(demux.get_output_port(1), noise.get_specific_force_input_port())
+    noise = AddImuNoise(
+        builder, demux.get_output_port(0), demux.get_output_port(1), noise_params
+    )
+    estimator = builder.AddSystem(AttitudeEstimator(estimator_params))
     builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
     builder.Connect(
         noise.get_accelerometer_output_port(), estimator.get_accelerometer_input_port()
     )
-    attitude = LogVectorOutput(estimator.get_roll_pitch_output_port(), builder, PERIOD)
-    accel = LogVectorOutput(noise.get_accelerometer_output_port(), builder, PERIOD)
+    attitude = LogVectorOutput(estimator.get_roll_pitch_output_port(), builder, period)
     simulator = Simulator(builder.Build())
     simulator.AdvanceTo(times[-1])
-    root = simulator.get_context()
-    return attitude.FindLog(root).data().T, accel.FindLog(root).data().T
+    return attitude.FindLog(simulator.get_context()).data().T
 
 
-def _errors_deg(estimate, truth):
-    """Estimate logged at t_k against truth at t_(k-1): the noise model holds
-    a sample for one period before the estimator reads it."""
-    return np.rad2deg(estimate[1:] - truth.T[:-1])
+def _truth_at_logs(truth, period):
+    """The truth (2, n) at PERIOD, at the instants the estimate logged every
+    ``period`` refers to (the k >= 1 logs): the middle of the IMU sample it
+    last read, whose integration steps are the n = period / PERIOD before
+    the log, the latest a step before it. Returns (m - 1, 2)."""
+    n = round(period / PERIOD)
+    logs = (truth.shape[1] - 1) // n + 1
+    return truth.T[n * np.arange(1, logs) - (n + 1) // 2]
+
+
+def _errors_deg(estimate, truth, period=PERIOD):
+    """Estimate logged at the ticks k >= 1 against the truth it refers to."""
+    reference = _truth_at_logs(truth, period)
+    return np.rad2deg(estimate[1 : 1 + len(reference)] - reference)
 
 
 def test_synthetic_angular_velocity_matches_drake():
@@ -133,11 +162,13 @@ def test_synthetic_angular_velocity_matches_drake():
         np.testing.assert_allclose(readings[:3, k], w, atol=1e-6)
 
 
-def test_acceleration_leak_matches_transfer_function():
+@pytest.mark.parametrize("period", PERIODS)
+def test_acceleration_leak_matches_transfer_function(period):
     """Ideal sensors, no tilt, a lateral acceleration a sin(w t): the roll
     error is the linearized filter's (kp s + ki) / (s^2 + kp s + ki) acting on
     atan(a sin(w t) / g), amplitude within 5% (least-squares fit of the last
-    5 s, gains kp = 1 rad/s, ki = 0.25 1/s^2 so that 20 s is steady state)."""
+    5 s, gains kp = 1 rad/s, ki = 0.25 1/s^2 so that 20 s is steady state),
+    at 1 kHz and at the walk's 5 ms."""
     a, w, duration = 1.0, 4.0, 20.0
     params = AttitudeEstimatorParams(kp=1.0, ki=0.25, alignment_time=0.0)
     times = np.arange(0.0, duration + PERIOD / 2, PERIOD)
@@ -147,15 +178,15 @@ def test_acceleration_leak_matches_transfer_function():
         return np.array([zero, -a / w**2 * np.sin(w * t), zero, zero, zero])
 
     readings, truth = _ideal_imu(times, positions)
-    estimate, _ = _run_estimator(readings, times, ImuNoiseParams(), params)
-    error = estimate[1:, 0] - truth[0, :-1]
-    t = times[1:]
+    estimate = _run_estimator(readings, times, ImuNoiseParams(), params, period)
+    error = _errors_deg(estimate, truth, period)[:, 0]
+    t = period * np.arange(1, 1 + len(error))
     last = t > duration - 5.0
     basis = np.stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)], axis=1)
     coefficients = np.linalg.lstsq(basis[last], error[last], rcond=None)[0]
     s = 1j * w
     H = (params.kp * s + params.ki) / (s**2 + params.kp * s + params.ki)
-    expected = abs(H) * np.arctan(a / GRAVITY)
+    expected = np.rad2deg(abs(H) * np.arctan(a / GRAVITY))
     assert np.hypot(*coefficients[:2]) == pytest.approx(expected, rel=0.05)
 
 
@@ -166,30 +197,34 @@ def synthetic_walk():
     return times, readings, truth
 
 
-def test_walking_motion_with_noise_and_bias(synthetic_walk, record_property):
+@pytest.mark.parametrize("period", PERIODS)
+def test_walking_motion_with_noise_and_bias(synthetic_walk, record_property, period):
     """Synthetic walk (~1.3 m/s^2 horizontal, +-1 deg tilts, a start to 0.3 m/s)
-    after 2 s of standing, through a typical MEMS IMU (0.1 deg/s gyro noise,
-    0.3-0.5 deg/s gyro biases, drift; 0.08 m/s^2 accelerometer noise): the
-    default estimator's roll and pitch errors are each < 0.2 deg RMS over the
-    walk and standing. Without the alignment (bias unknown) they are not."""
+    after 2 s of standing, through a typical MEMS IMU (0.1 deg/s gyro noise
+    per sample at 1 kHz, 0.3-0.5 deg/s gyro biases, drift; 0.08 m/s^2
+    accelerometer noise per sample at 1 kHz), delivering and estimating at
+    1 kHz or at the walk's 5 ms: the default estimator's roll and pitch
+    errors are each < 0.2 deg RMS over the walk and standing. Without the
+    alignment (bias unknown) they are not."""
     times, readings, truth = synthetic_walk
     assert np.max(np.abs(readings[3:5])) > 1.0  # m/s^2: walking-like
-    estimate, _ = _run_estimator(
-        readings, times, TypicalMemsImuNoise(seed=5), AttitudeEstimatorParams()
+    estimate = _run_estimator(
+        readings, times, TypicalMemsImuNoise(seed=5), AttitudeEstimatorParams(), period
     )
-    error = _errors_deg(estimate, truth)
+    error = _errors_deg(estimate, truth, period)
     rms = np.sqrt(np.mean(error**2, axis=0))
-    walking = times[1:] > STAND
+    walking = period * np.arange(1, 1 + len(error)) > STAND
     rms_walk = np.sqrt(np.mean(error[walking] ** 2, axis=0))
     record_property("attitude_rms_deg", rms.tolist())
     print(f"\nattitude error RMS roll, pitch: {rms} deg (walking {rms_walk})")
     assert np.all(rms < 0.2) and np.all(rms_walk < 0.2)
 
     unaligned = AttitudeEstimatorParams(alignment_time=0.0)
-    estimate, _ = _run_estimator(
-        readings, times, TypicalMemsImuNoise(seed=5), unaligned
+    estimate = _run_estimator(
+        readings, times, TypicalMemsImuNoise(seed=5), unaligned, period
     )
-    rms_unaligned = np.sqrt(np.mean(_errors_deg(estimate, truth) ** 2, axis=0))
+    error = _errors_deg(estimate, truth, period)
+    rms_unaligned = np.sqrt(np.mean(error**2, axis=0))
     print(f"without alignment: {rms_unaligned} deg")
     assert np.max(rms_unaligned) > 0.2
 
@@ -205,20 +240,21 @@ def test_same_seed_same_estimate(synthetic_walk):
             times[:n],
             TypicalMemsImuNoise(seed=seed),
             AttitudeEstimatorParams(),
-        )[0]
+        )
         for seed in (1, 1, 2)
     ]
     np.testing.assert_array_equal(runs[0], runs[1])
     assert not np.allclose(runs[0], runs[2])
 
 
-def test_standing_tilted_humanoid(record_property):
+@pytest.mark.parametrize("period", PERIODS)
+def test_standing_tilted_humanoid(record_property, period):
     """Drake's Gyroscope and Accelerometer on the humanoid's chest IMU frame
     (AddImuAttitudeEstimator), the pelvis tilted 2 deg in roll and 3 deg in
-    pitch with both feet flat, typical MEMS noise and gyro bias: after the
-    robot settles (0.5 s; the estimator is then restarted), the roll and pitch
-    errors over 3 s are < 0.2 deg RMS and the gyro bias is learnt to 0.02
-    deg/s."""
+    pitch with both feet flat, typical MEMS noise and gyro bias, the IMU and
+    the estimator at 1 kHz or at the walk's 5 ms: after the robot settles
+    (0.5 s; the estimator is then restarted), the roll and pitch errors over
+    3 s are < 0.2 deg RMS and the gyro bias is learnt to 0.02 deg/s."""
     parts = MakeHumanoidPlant(time_step=PERIOD)
     builder, plant, robot = parts.builder, parts.plant, parts.robot
     _, X_level = half_sitting_posture()
@@ -237,9 +273,10 @@ def test_standing_tilted_humanoid(record_property):
     builder.Connect(
         hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
     )
-    imu = AddImuAttitudeEstimator(
-        builder, plant, robot.imu_frame, TypicalMemsImuNoise(seed=3)
+    noise, estimator = _timed(
+        TypicalMemsImuNoise(seed=3), AttitudeEstimatorParams(), period
     )
+    imu = AddImuAttitudeEstimator(builder, plant, robot.imu_frame, noise, estimator)
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()
     context = plant.GetMyMutableContextFromRoot(root)

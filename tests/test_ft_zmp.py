@@ -21,6 +21,7 @@ from zmpwalk.models.humanoid_posture import (
     leg_ik,
 )
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor, FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import (
     AddFootWrenchZmp,
     ZmpFromFootWrenches,
@@ -135,6 +136,7 @@ def test_cop_formula_against_point_forces():
         R_SW = X_WS.rotation().inverse()
         reading = np.concatenate([R_SW @ tau_W, R_SW @ f_W])
         system.get_wrench_input_port(side).FixValue(system_context, reading)
+    system.ExecuteInitializationEvents(system_context)  # take a sample
     for side in SIDES:
         cop = system.get_cop_output_port(side).Eval(system_context)
         np.testing.assert_allclose(cop, P[side][:2], atol=1e-12)
@@ -213,3 +215,50 @@ def test_airborne_robot_is_invalid_not_nan():
     for data in (zmp, normal, truth):
         assert np.all(np.isfinite(data))
     np.testing.assert_allclose(zmp, 0.0, atol=1e-6)  # midpoint of the feet
+
+
+def test_sampled_at_the_control_period_equals_the_plant_rate_zmp():
+    """Sampled every 5 ms half a plant step before each tick, the F/T ZMP
+    and foot forces read at the ticks are exactly (0) those of the same
+    system sampled at every plant step, read there, while the robot put
+    down settles (its ZMP moves); between its samples it holds."""
+    q, X_WPelvis = half_sitting_posture()
+    parts = MakeHumanoidPlant(time_step=PERIOD)
+    builder, plant, robot = parts.builder, parts.plant, parts.robot
+    hold = builder.AddNamedSystem(
+        "posture", ConstantVectorSource(np.concatenate([q, np.zeros(12)]))
+    )
+    builder.Connect(
+        hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
+    )
+    fast = builder.AddSystem(ZmpFromFootWrenches(plant, robot))
+    sensor = builder.AddSystem(FootWrenchSensor(robot.ft_sensor_joint_index))
+    builder.Connect(
+        plant.get_reaction_forces_output_port(),
+        sensor.get_reaction_forces_input_port(),
+    )
+    for side in SIDES:
+        builder.Connect(
+            sensor.get_wrench_output_port(side), fast.get_wrench_input_port(side)
+        )
+    builder.Connect(
+        plant.get_body_poses_output_port(), fast.get_body_poses_input_port()
+    )
+    control = 5e-3
+    slow_params = FootWrenchSensorParams(period=control, offset=control - PERIOD / 2)
+    _, slow = AddFootWrenchZmp(builder, plant, robot, slow_params)
+    ports = [s.get_zmp_measured_output_port() for s in (fast, slow)]
+    ports += [s.get_foot_normal_forces_output_port() for s in (fast, slow)]
+    loggers = [LogVectorOutput(port, builder, control) for port in ports]
+    every_step = LogVectorOutput(slow.get_zmp_measured_output_port(), builder, PERIOD)
+    simulator = Simulator(builder.Build())
+    root = simulator.get_mutable_context()
+    context = plant.GetMyMutableContextFromRoot(root)
+    SetHumanoidPosture(plant, context, robot, q, X_WPelvis)
+    simulator.AdvanceTo(0.3)
+    fast_zmp, slow_zmp, fast_f, slow_f = (log.FindLog(root).data() for log in loggers)
+    np.testing.assert_array_equal(slow_zmp, fast_zmp)
+    np.testing.assert_array_equal(slow_f, fast_f)
+    assert np.ptp(fast_zmp[0]) > 1e-3  # m: the ZMP moves, so timing shows
+    held = every_step.FindLog(root).data()[:, :300].reshape(2, 60, 5)
+    np.testing.assert_array_equal(held, np.repeat(held[:, :, :1], 5, axis=2))

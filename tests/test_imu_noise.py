@@ -10,51 +10,58 @@ from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Trajector
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.models.contact import GRAVITY
-from zmpwalk.systems.sensors.imu_noise import ImuNoise, ImuNoiseParams
+from zmpwalk.systems.sensors.imu_noise import AddImuNoise, ImuNoiseParams
+from zmpwalk.systems.sensors.noise import white_noise_density, white_noise_std
 
-PERIOD = 1e-3  # s, IMU period
+STEP = 1e-3  # s, the integration step (the plant's)
+
+
+def _run(params, signals, duration=2.0):
+    """The IMU's samples for the ideal signals ``signals`` (a
+    PiecewisePolynomial of 6 rows: [w (rad/s); f (m/s^2)]), logged at its
+    period: (log times, gyro (n, 3), accelerometer (n, 3)). The log at
+    k period shows the last sample before it; the first two rows, before
+    any signal is averaged, are left out."""
+    builder = DiagramBuilder()
+    source = builder.AddSystem(TrajectorySource(signals))
+    demux = builder.AddSystem(Demultiplexer([3, 3]))
+    builder.Connect(source.get_output_port(), demux.get_input_port())
+    noise = AddImuNoise(
+        builder, demux.get_output_port(0), demux.get_output_port(1), params
+    )
+    logs = [
+        LogVectorOutput(port, builder, params.period)
+        for port in (
+            noise.get_gyro_output_port(),
+            noise.get_accelerometer_output_port(),
+        )
+    ]
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(duration)
+    root = simulator.get_context()
+    times = logs[0].FindLog(root).sample_times()[2:]
+    return times, *(log.FindLog(root).data().T[2:] for log in logs)
+
+
+def _still(times=(0.0, 20.0)):
+    still = np.array([[0.0] * 2] * 5 + [[GRAVITY] * 2])
+    return PiecewisePolynomial.FirstOrderHold(list(times), still)
 
 
 def test_imu_noise_statistics_and_seed():
-    """ImuNoise adds the given bias and white noise (std within 5%), the bias
-    random walk steps by sigma_b sqrt(period) per sample (5%), and the same
-    seed gives the same samples, another seed others."""
-    times = np.array([0.0, 20.0])
-    still = np.array([[0.0] * 2] * 3 + [[0.0] * 2] * 2 + [[GRAVITY] * 2])
+    """ImuNoise adds the given bias and white noise of the std of its
+    densities at its period (5%), the bias random walk steps by sigma_b
+    sqrt(period) per sample (5%), and the same seed gives the same samples,
+    another seed others."""
     params = ImuNoiseParams(
-        gyro_noise_std=0.01,
+        gyro_noise_density=white_noise_density(0.01, 1e-3),
         gyro_bias=[0.1, -0.2, 0.3],
         gyro_bias_random_walk=0.0,
-        accel_noise_std=0.2,
+        accel_noise_density=white_noise_density(0.2, 1e-3),
         accel_bias=[0.05, 0.0, -0.05],
         seed=11,
     )
-
-    def run(params, duration=2.0):
-        builder = DiagramBuilder()
-        source = builder.AddSystem(
-            TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, still))
-        )
-        demux = builder.AddSystem(Demultiplexer([3, 3]))
-        noise = builder.AddSystem(ImuNoise(params))
-        builder.Connect(source.get_output_port(), demux.get_input_port())
-        builder.Connect(
-            demux.get_output_port(0), noise.get_angular_velocity_input_port()
-        )
-        builder.Connect(demux.get_output_port(1), noise.get_specific_force_input_port())
-        logs = [
-            LogVectorOutput(port, builder, PERIOD)
-            for port in (
-                noise.get_gyro_output_port(),
-                noise.get_accelerometer_output_port(),
-            )
-        ]
-        simulator = Simulator(builder.Build())
-        simulator.AdvanceTo(duration)
-        root = simulator.get_context()
-        return [log.FindLog(root).data().T for log in logs]
-
-    gyro, accel = run(params)
+    _, gyro, accel = _run(params, _still())
     np.testing.assert_allclose(
         gyro.mean(axis=0), params.gyro_bias, atol=4 * 0.01 / np.sqrt(2000)
     )
@@ -63,9 +70,58 @@ def test_imu_noise_statistics_and_seed():
         accel.mean(axis=0), np.array(params.accel_bias) + [0, 0, GRAVITY], atol=0.02
     )
     np.testing.assert_allclose(accel.std(axis=0), 0.2, rtol=0.05)
-    np.testing.assert_array_equal(run(params)[0], gyro)
-    assert not np.allclose(run(dataclasses.replace(params, seed=12))[0], gyro)
+    np.testing.assert_array_equal(_run(params, _still())[1], gyro)
+    other = dataclasses.replace(params, seed=12)
+    assert not np.allclose(_run(other, _still())[1], gyro)
 
-    walk = dataclasses.replace(params, gyro_noise_std=0.0, gyro_bias_random_walk=0.01)
-    steps = np.diff(run(walk)[0], axis=0)
-    assert steps.std() == pytest.approx(0.01 * np.sqrt(PERIOD), rel=0.05)
+    walk = dataclasses.replace(
+        params, gyro_noise_density=0.0, gyro_bias_random_walk=0.01
+    )
+    steps = np.diff(_run(walk, _still())[1], axis=0)
+    assert steps.std() == pytest.approx(0.01 * np.sqrt(1e-3), rel=0.05)
+
+
+def test_a_sample_is_the_mean_of_the_signal_over_its_period():
+    """Noise-free, the sample at t_k (5 ms period, offset 4.5 ms) is the mean
+    of the ideal signal at the five integration steps before it, t_k - 4.5
+    ms, ..., t_k - 0.5 ms (1e-12), for a quadratic signal: the continuous
+    signal at the integration instants, averaged here by hand."""
+    params = ImuNoiseParams(period=5e-3, offset=4.5e-3, integration_step=STEP)
+    times = np.arange(0.0, 1.0 + STEP / 2, STEP)
+    coefficients = np.array([1.0, -2.0, 0.5, 3.0, 0.0, 1.0])
+    signal = np.outer(coefficients, times**2) + np.array(
+        [[0.0], [0.1], [0.0], [0.0], [0.0], [GRAVITY]]
+    )
+    log_times, gyro, accel = _run(
+        params, PiecewisePolynomial.FirstOrderHold(times, signal), 0.9
+    )
+    for t, row in zip(log_times, np.hstack([gyro, accel])):
+        last_step = round((t - 0.5e-3) / STEP - 0.5)  # the step before t_k
+        expected = signal[:, last_step - 4 : last_step + 1].mean(axis=1)
+        np.testing.assert_allclose(row, expected, atol=1e-12)
+
+
+def test_noise_density_gives_the_same_angle_random_walk_at_any_period():
+    """The same gyro noise density read every 1 ms and every 5 ms: the
+    samples' variance scales with 1 / period (std = white_noise_std at each
+    period, 5%), and the integral of the gyro over 1 s (an angle random
+    walk) has the same std at both periods, density sqrt(T / 2) (10%, 100
+    one-second windows)."""
+    density = 0.02  # rad/s/sqrt(Hz)
+    integrals = []
+    for period in (1e-3, 5e-3):
+        params = ImuNoiseParams(
+            period=period,
+            integration_step=STEP,
+            gyro_noise_density=density,
+            seed=2,
+        )
+        _, gyro, _ = _run(params, _still((0.0, 101.0)), duration=100.0 + 3 * period)
+        np.testing.assert_allclose(
+            gyro.std(axis=0), white_noise_std(density, period), rtol=0.05
+        )
+        per_second = round(1.0 / period)
+        windows = gyro[: 100 * per_second].reshape(100, per_second, 3)
+        integrals.append(windows.sum(axis=1) * period)
+    for integral in integrals:
+        assert integral.std() == pytest.approx(density * np.sqrt(0.5), rel=0.1)

@@ -10,7 +10,10 @@ double supports, then ``final_stand`` (the ZMP moves back to the midpoint
 during its first T_ds).
 
 The ``contact_schedule`` port carries the phase at the current time as a
-``ContactScheduleVector``, read by field name.
+``ContactScheduleVector``, read by field name. Consumers that read it at the
+control period get it from a table of those instants
+(``contact_schedule_table``): a table lookup, or Drake's ``TrajectorySource``
+(``ContactScheduleTrajectory``), rather than a phase search per read.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import dataclasses
 import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.systems.planning.footsteps import footstep_plan, initial_feet
 from zmpwalk.systems.planning.scenario import Scenario, ScenarioError
@@ -213,14 +217,59 @@ def contact_schedule_selection(fields) -> np.ndarray:
     return selection
 
 
-def DeclareContactScheduleOutputPort(system: LeafSystem, schedule: ContactSchedule):
+def contact_schedule_table(schedule: ContactSchedule, t) -> np.ndarray:
+    """The contact_schedule values at the times ``t`` (s, a 1-D array), one
+    row each (len(t), CONTACT_SCHEDULE_SIZE): row k is
+    contact_schedule_vector(schedule.phase_at(t[k]), t[k]), vectorised."""
+    t = np.asarray(t, dtype=float)
+    rows = np.array(
+        [contact_schedule_vector(phase, phase.t_start) for phase in schedule.phases]
+    )
+    table = rows[schedule.phase_index(t)]
+    v = ContactScheduleVector(table.T)
+    v.phase_progress = np.clip((t - v.phase_start_time) / v.phase_duration, 0.0, 1.0)
+    return table
+
+
+def ContactScheduleTrajectory(schedule: ContactSchedule, dt: float):
+    """The contact_schedule at the sample times k dt, held from halfway
+    before each sample to halfway after it (past the end, the last sample):
+    a PiecewisePolynomial for Drake's TrajectorySource that gives each
+    sample exactly at its instant, even off by the simulator's rounding."""
+    t = sample_times(schedule.duration, dt)
+    table = contact_schedule_table(schedule, t)
+    breaks = np.concatenate([[t[0]], t + 0.5 * dt])
+    return PiecewisePolynomial.ZeroOrderHold(breaks, np.vstack([table, table[-1:]]).T)
+
+
+def sample_times(duration: float, dt: float) -> np.ndarray:
+    """The control samples of a walk: t_k = k dt (s) for k = 0..M-1,
+    covering [0, duration]."""
+    count = int(np.floor(duration / dt + 1e-9)) + 1
+    return dt * np.arange(count)
+
+
+def DeclareContactScheduleOutputPort(
+    system: LeafSystem, schedule: ContactSchedule, dt: float | None = None
+):
     """Declares the ``contact_schedule`` output of ``system``: the
     ContactScheduleVector of ``schedule`` at the context time (past the end,
-    its last phase). Returns the port."""
+    its last phase); with a sample period ``dt`` (s), that of sample
+    round(t / dt), read from a table (``contact_schedule_table``). Returns
+    the port."""
+    if dt is None:
 
-    def calc(context, output):
-        t = context.get_time()
-        contact_schedule_vector(schedule.phase_at(t), t, output.get_mutable_value())
+        def calc(context, output):
+            t = context.get_time()
+            contact_schedule_vector(schedule.phase_at(t), t, output.get_mutable_value())
+
+    else:
+        table = contact_schedule_table(schedule, sample_times(schedule.duration, dt))
+        last = len(table) - 1
+
+        def calc(context, output):
+            k = min(round(context.get_time() / dt), last)
+            output.SetFromVector(table[k])
 
     return system.DeclareVectorOutputPort(
         "contact_schedule",

@@ -14,6 +14,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from zmpwalk.systems.planning.contact_schedule import (
     ContactSchedule,
     DeclareContactScheduleOutputPort,
+    sample_times,
 )
 from zmpwalk.systems.planning.scenario import Scenario
 
@@ -49,8 +50,7 @@ class ZmpReference:
 
     def sample_times(self, dt: float) -> np.ndarray:
         """t_k = k dt for k = 0..M-1, covering [0, duration]."""
-        count = int(np.floor(self.duration / dt + 1e-9)) + 1
-        return dt * np.arange(count)
+        return sample_times(self.duration, dt)
 
     def Evaluate(self, t) -> np.ndarray:
         """Reference ZMP at time(s) t, shape (..., 2), vectorised."""
@@ -98,9 +98,9 @@ def DeclareZmpRefOutputPort(system: LeafSystem, calc, prerequisites_of_calc=None
 class ZmpReferenceSource(LeafSystem):
     """Publishes the reference ZMP, its preview window and the contact schedule.
 
-    The reference is sampled once at ``dt`` at construction; an output at time
-    t reads sample round(t / dt). Past the end the reference holds its last
-    value.
+    The reference and the schedule are sampled once at ``dt`` at
+    construction; an output at time t reads sample round(t / dt). Past the
+    end they hold their last value.
 
     .. pydrake_system::
 
@@ -142,11 +142,19 @@ class ZmpReferenceSource(LeafSystem):
         pad = np.repeat(preview[-1:], preview_samples + 1, axis=0)
         self._preview = np.vstack([preview, pad])
         self._last = len(t) - 1
-        self._zmp_ref_port = DeclareZmpRefOutputPort(self, self.CalcZmpReference)
-        self._zmp_preview_port = self.DeclareVectorOutputPort(
-            "zmp_preview", 2 * preview_samples, self.CalcZmpPreview
+        time_only = {self.time_ticket()}
+        self._zmp_ref_port = DeclareZmpRefOutputPort(
+            self, self.CalcZmpReference, time_only
         )
-        self._schedule_port = DeclareContactScheduleOutputPort(self, reference.schedule)
+        self._zmp_preview_port = self.DeclareVectorOutputPort(
+            "zmp_preview",
+            2 * preview_samples,
+            self.CalcZmpPreview,
+            prerequisites_of_calc=time_only,
+        )
+        self._schedule_port = DeclareContactScheduleOutputPort(
+            self, reference.schedule, dt
+        )
 
     def get_zmp_ref_output_port(self):
         return self._zmp_ref_port

@@ -45,13 +45,14 @@ from pydrake.systems.primitives import Adder, Gain
 from pydrake.systems.sensors import Accelerometer, Gyroscope
 
 from zmpwalk.models.contact import GRAVITY
-from zmpwalk.systems.sensors.imu_noise import ImuNoise
+from zmpwalk.systems.sensors.imu_noise import AddImuNoise, ImuNoise
 
 
 @dataclasses.dataclass
 class AttitudeEstimatorParams:
     """Args:
     period: s, update period (the IMU's).
+    offset: s, the first update's time (after the IMU's sample it reads).
     kp: rad/s, accelerometer correction gain: the corner of the tilt
         low-pass. Walking accelerations leak as about kp / w of a / g.
     ki: 1/s^2, gyro-bias integrator gain; kp^2 / 4 is critically damped.
@@ -74,6 +75,7 @@ class AttitudeEstimatorParams:
     """
 
     period: float = 1e-3
+    offset: float = 0.0
     kp: float = 0.1
     ki: float = 0.0025
     alignment_time: float = 1.0
@@ -135,7 +137,7 @@ class AttitudeEstimator(LeafSystem):
             "angular_velocity", self._rate_group
         )
         self._bias_port = self.DeclareStateOutputPort("gyro_bias", self._bias_group)
-        self.DeclarePeriodicDiscreteUpdateEvent(p.period, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(p.period, p.offset, self._update)
 
     def get_gyro_input_port(self):
         return self._gyro_port
@@ -230,20 +232,23 @@ def AddImuAttitudeEstimator(
     expected_acceleration_port=None,
 ):
     """Adds Drake's Gyroscope and Accelerometer at `imu_frame` (a frame fixed to
-    a body, e.g. HumanoidHandles.imu_frame), ImuNoise and AttitudeEstimator,
-    wired to `plant`'s body pose, velocity and acceleration ports. Systems are
-    named "imu_gyroscope", "imu_accelerometer", "imu_noise" and
-    "attitude_estimator".
+    a body, e.g. HumanoidHandles.imu_frame), the IMU's noise model
+    (``imu_noise.AddImuNoise``: the signals integrated at the plant's step,
+    ImuNoise) and AttitudeEstimator, wired to `plant`'s body pose, velocity
+    and acceleration ports. Systems are named "imu_gyroscope",
+    "imu_accelerometer", "imu_noise" and "attitude_estimator". Give the
+    estimator an offset after the noise model's (the same period): it then
+    reads each IMU sample as soon as it is taken.
 
     Args:
         expected_acceleration_port: an output port of the IMU's planned
             translational acceleration a_WS (m/s^2, world axes), or None. It
-            is subtracted from the accelerometer before the filter
-            ("imu_planned_motion"), so the motion the pattern plans does not
-            leak into the tilt estimate (``AttitudeEstimator``: a / g leaks
-            through at kp / w). The subtraction is in the sensor's axes,
-            which equal the world's while the IMU stays level and faces +x,
-            as it does in the pattern; what leaks is then only the
+            is subtracted from the accelerometer's signal ("imu_planned_motion")
+            before the IMU averages it, so the motion the pattern plans does
+            not leak into the tilt estimate (``AttitudeEstimator``: a / g
+            leaks through at kp / w). The subtraction is in the sensor's
+            axes, which equal the world's while the IMU stays level and
+            faces +x, as it does in the pattern; what leaks is then only the
             unplanned acceleration.
     """
     body = imu_frame.body()
@@ -253,7 +258,6 @@ def AddImuAttitudeEstimator(
     accelerometer = builder.AddNamedSystem(
         "imu_accelerometer", Accelerometer(body, X_BS, g_W)
     )
-    noise = builder.AddNamedSystem("imu_noise", ImuNoise(noise_params))
     estimator = builder.AddNamedSystem(
         "attitude_estimator",
         AttitudeEstimator(estimator_params, gravity=np.linalg.norm(g_W)),
@@ -270,16 +274,7 @@ def AddImuAttitudeEstimator(
         plant.get_body_spatial_accelerations_output_port(),
         accelerometer.get_body_accelerations_input_port(),
     )
-    builder.Connect(
-        gyroscope.get_measurement_output_port(),
-        noise.get_angular_velocity_input_port(),
-    )
-    builder.Connect(
-        accelerometer.get_measurement_output_port(),
-        noise.get_specific_force_input_port(),
-    )
-    builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
-    specific_force = noise.get_accelerometer_output_port()
+    specific_force = accelerometer.get_measurement_output_port()
     if expected_acceleration_port is not None:
         planned = builder.AddNamedSystem("imu_planned_motion", Adder(2, 3))
         negate = builder.AddNamedSystem("imu_planned_acceleration", Gain(-1.0, 3))
@@ -287,5 +282,11 @@ def AddImuAttitudeEstimator(
         builder.Connect(specific_force, planned.get_input_port(0))
         builder.Connect(negate.get_output_port(), planned.get_input_port(1))
         specific_force = planned.get_output_port()
-    builder.Connect(specific_force, estimator.get_accelerometer_input_port())
+    noise = AddImuNoise(
+        builder, gyroscope.get_measurement_output_port(), specific_force, noise_params
+    )
+    builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
+    builder.Connect(
+        noise.get_accelerometer_output_port(), estimator.get_accelerometer_input_port()
+    )
     return ImuAttitude(gyroscope, accelerometer, noise, estimator)

@@ -10,15 +10,20 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import ValueProducer
 
 
-def DeclareCachedVectorOutputs(system, cache_name, allocate, calc, ports):
+def DeclareCachedVectorOutputs(
+    system, cache_name, allocate, calc, ports, prerequisites=None
+):
     """Declares on ``system`` the cache entry ``cache_name``, which depends on
-    all its inputs, holds ``allocate()`` and is filled by ``calc(context,
-    value)``, and one vector output port per ``(name, size, field)`` in
-    ``ports`` that copies ``field(value)``. Returns the ports, in order."""
+    ``prerequisites`` (tickets; by default all its inputs), holds
+    ``allocate()`` and is filled by ``calc(context, value)``, and one vector
+    output port per ``(name, size, field)`` in ``ports`` that copies
+    ``field(value)``. Returns the ports, in order."""
+    if prerequisites is None:
+        prerequisites = {system.all_input_ports_ticket()}
     cache = system.DeclareCacheEntry(
         cache_name,
         ValueProducer(allocate=lambda: AbstractValue.Make(allocate()), calc=calc),
-        {system.all_input_ports_ticket()},
+        prerequisites,
     )
     prerequisites = {cache.ticket()}
 

@@ -3,9 +3,10 @@
 Kaynov, Souères, Pierro and Balaguer, "A practical decoupled stabilizer for
 joint-position controlled humanoid robots", Sec. V: "two six-axis force-torque
 [sensors] provide ... Fx, Fy, Fz, tau_x, tau_y, tau_z". `FootWrenchSensor`
-samples the two F/T welds of the humanoid from the plant's reaction forces,
+reads the two F/T welds of the humanoid from the plant's reaction forces,
 with noise, bias and saturation; `ZmpFromFootWrenches`
-(systems/sensors/ft_zmp.py) turns the samples into the measured ZMP.
+(systems/sensors/ft_zmp.py) samples them at the control period and turns
+the samples into the measured ZMP.
 """
 
 import dataclasses
@@ -16,7 +17,12 @@ from pydrake.multibody.math import SpatialForce
 from pydrake.systems.framework import LeafSystem
 
 from zmpwalk.models.humanoid import SIDES
-from zmpwalk.systems.sensors.noise import DeclareGaussianScratch
+from zmpwalk.systems.sensors.cached_outputs import DeclareCachedVectorOutputs
+from zmpwalk.systems.sensors.noise import (
+    DeclareGaussianScratch,
+    SampleIndex,
+    white_noise_std,
+)
 
 _FT_NOISE_STREAM = 1  # Philox key word separating the F/T noise from the IMU's
 
@@ -27,9 +33,12 @@ class FootWrenchSensorParams:
     SpatialForce order.
 
     Args:
-        period: s, sample period (the sensor holds its last sample).
-        force_noise_std: N, white Gaussian noise per force axis and sample.
-        torque_noise_std: N m, white Gaussian noise per torque axis and sample.
+        period: s, sample period: the period its consumer reads it at.
+        offset: s, the first periodic sample's time; sample k >= 1 is taken
+            at offset + (k - 1) period (sample 0 at the start).
+        force_noise_density: N/sqrt(Hz), white noise per force axis; a
+            sample's std is ``noise.white_noise_std`` of it at ``period``.
+        torque_noise_density: N m/sqrt(Hz), the same per torque axis.
         bias_right, bias_left: [N m x3, N x3], constant offsets of each sensor.
         force_limit: N, each force axis saturates at +-force_limit.
         torque_limit: N m, each torque axis saturates at +-torque_limit.
@@ -37,8 +46,9 @@ class FootWrenchSensorParams:
     """
 
     period: float = 1e-3
-    force_noise_std: float = 0.0
-    torque_noise_std: float = 0.0
+    offset: float = 0.0
+    force_noise_density: float = 0.0
+    torque_noise_density: float = 0.0
     bias_right: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 6)
     bias_left: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 6)
     force_limit: float = 2000.0
@@ -47,12 +57,21 @@ class FootWrenchSensorParams:
 
 
 class FootWrenchSensor(LeafSystem):
-    """Samples the two ankle F/T welds from the plant's reaction forces.
+    """The two ankle F/T sensors' readings, from the plant's reaction forces.
 
     Each output is the wrench the foot exerts on the ankle, at and in the
     sensor frame (minus the plant's reaction force on the foot): standing, its
-    f_z is the load carried, positive. Sample k (t = k period) is
-    clip(w + bias + std * n_k) with n_k standard normals from the seed.
+    f_z is the load carried, positive. The reading at time t is clip(w +
+    bias + std n_k): n_k are standard normals from the seed for the sample k
+    that t falls in (sample 0 before ``offset``, sample k >= 1 from offset +
+    (k - 1) period on), and std is the white-noise std of the densities at
+    the period: read every 5 ms rather than every 1 ms, a sample has a fifth
+    of the variance, as it would after the sensor's anti-aliasing filter
+    (``noise.white_noise_std``).
+
+    Stateless (direct feedthrough): whoever reads it samples it, at the
+    sample instants (``ZmpFromFootWrenches`` does, with the same period and
+    offset); between them the noise holds.
 
     .. pydrake_system::
 
@@ -73,8 +92,9 @@ class FootWrenchSensor(LeafSystem):
         super().__init__()
         params = params or FootWrenchSensorParams()
         self._joint_indices = [int(joint_indices[s]) for s in SIDES]
-        self._period = params.period
-        std = [params.torque_noise_std] * 3 + [params.force_noise_std] * 3
+        self._sample_index = SampleIndex(params.period, params.offset)
+        std = [white_noise_std(params.torque_noise_density, params.period)] * 3
+        std += [white_noise_std(params.force_noise_density, params.period)] * 3
         self._noise_std = np.array(std * 2)
         self._has_noise = bool(np.any(self._noise_std > 0.0))
         self._bias = np.array([params.bias_right, params.bias_left], dtype=float)
@@ -83,15 +103,15 @@ class FootWrenchSensor(LeafSystem):
         self._reaction_forces_port = self.DeclareAbstractInputPort(
             "reaction_forces", AbstractValue.Make([SpatialForce()])
         )
-        self._groups = [self.DeclareDiscreteState(6) for _ in SIDES]
-        self._wrench_ports = [
-            self.DeclareStateOutputPort(f"wrench_{s}", g)
-            for s, g in zip(SIDES, self._groups)
-        ]
         self._gaussian = DeclareGaussianScratch(self, params.seed, _FT_NOISE_STREAM, 12)
-        self.DeclarePeriodicDiscreteUpdateEvent(params.period, 0.0, self._sample)
-        # Valid right after Simulator.Initialize, not zeros until the first tick.
-        self.DeclareInitializationDiscreteUpdateEvent(self._sample)
+        self._wrench_ports = DeclareCachedVectorOutputs(
+            self,
+            "foot_wrenches",
+            lambda: np.zeros((len(SIDES), 6)),
+            self._calc,
+            [(f"wrench_{s}", 6, lambda w, i=i: w[i]) for i, s in enumerate(SIDES)],
+            prerequisites={self.all_input_ports_ticket(), self.time_ticket()},
+        )
 
     def get_reaction_forces_input_port(self):
         return self._reaction_forces_port
@@ -99,16 +119,15 @@ class FootWrenchSensor(LeafSystem):
     def get_wrench_output_port(self, side):
         return self._wrench_ports[SIDES.index(side)]
 
-    def _sample(self, context, discrete_state):
+    def _calc(self, context, value):
+        wrenches = value.get_mutable_value()
         forces = self._reaction_forces_port.Eval(context)
+        for i, joint in enumerate(self._joint_indices):
+            np.subtract(self._bias[i], forces[joint].get_coeffs(), out=wrenches[i])
         if self._has_noise:
-            k = round(context.get_time() / self._period)
-            noise = self._noise_std * self._gaussian.Eval(context).draw(k)
-        for i, (group, joint) in enumerate(zip(self._groups, self._joint_indices)):
-            w = discrete_state.get_mutable_vector(group).get_mutable_value()
-            np.subtract(self._bias[i], forces[joint].get_coeffs(), out=w)
-            if self._has_noise:
-                w += noise[6 * i : 6 * i + 6]
-            # np.minimum/maximum: np.clip costs several us on 6 entries.
-            np.minimum(w, self._limit, out=w)
-            np.maximum(w, -self._limit, out=w)
+            k = self._sample_index(context.get_time())
+            noise = self._gaussian.Eval(context).draw(k).reshape(2, 6)
+            wrenches += self._noise_std.reshape(2, 6) * noise
+        # np.minimum/maximum: np.clip costs several us.
+        np.minimum(wrenches, self._limit, out=wrenches)
+        np.maximum(wrenches, -self._limit, out=wrenches)

@@ -3,8 +3,8 @@
 Kaynov, Souères, Pierro and Balaguer, "A practical decoupled stabilizer for
 joint-position controlled humanoid robots", Sec. V: the "ZMP Computational
 module" turns the two six-axis F/T readings into the actual ZMP.
-`ZmpFromFootWrenches` makes per-foot CoPs and the total ZMP in world from the
-samples of `FootWrenchSensor` (systems/sensors/ft_sensor.py); `ContactZmp`
+`ZmpFromFootWrenches` samples `FootWrenchSensor` (systems/sensors/ft_sensor.py)
+and makes per-foot CoPs and the total ZMP in world from the samples; `ContactZmp`
 (systems/sensors/contact_zmp.py) is the ground truth it estimates.
 
 Derivation. Let S be the sensor frame (at the ankle, axes of the foot) and w_S =
@@ -39,8 +39,7 @@ from pydrake.systems.framework import LeafSystem
 
 from zmpwalk.models.contact import GROUND_HEIGHT, LOADED_FOOT_FORCE
 from zmpwalk.models.humanoid import SIDES
-from zmpwalk.systems.sensors.cached_outputs import DeclareCachedVectorOutputs
-from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor
+from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor, FootWrenchSensorParams
 
 
 def _bodies_below(plant, joint):
@@ -58,16 +57,6 @@ def _bodies_below(plant, joint):
         if b == top:
             below.append(plant.get_body(BodyIndex(index)))
     return below
-
-
-class _FootWrenchZmp:
-    """ZmpFromFootWrenches's cache: what its output ports copy out."""
-
-    def __init__(self):
-        self.zmp = np.zeros(2)  # m, [x, y] in world
-        self.valid = np.zeros(1)  # [1.0] or [0.0]
-        self.cop = np.zeros((len(SIDES), 2))  # m, per foot, [x, y] in world
-        self.foot_normal_forces = np.zeros(len(SIDES))  # N
 
 
 @dataclasses.dataclass
@@ -90,11 +79,14 @@ class ZmpFromFootWrenchesParams:
 class ZmpFromFootWrenches(LeafSystem):
     """Per-foot CoP and total ZMP in world from the two sensor wrenches.
 
-    Stateless (direct feedthrough): it computes when a consumer evaluates it,
-    from the sampled wrenches and the plant's current body poses. When no foot
-    is loaded, zmp_valid is 0 and zmp_measured is the midpoint of the two
-    sensor origins projected on the ground (never NaN); an unloaded foot's CoP
-    is its sensor origin projected on the ground.
+    It samples the F/T sensors and the body poses every ``period`` from
+    ``offset`` on (and at the start) and holds its outputs until the next
+    sample, so each sample is computed once whoever reads it (at the
+    control period, half a plant step before the controller's tick:
+    ``humanoid_options``). When no foot is loaded,
+    zmp_valid is 0 and zmp_measured is the midpoint of the two sensor
+    origins projected on the ground (never NaN); an unloaded foot's CoP is
+    its sensor origin projected on the ground.
 
     .. pydrake_system::
 
@@ -118,9 +110,11 @@ class ZmpFromFootWrenches(LeafSystem):
         plant: the finalized MultibodyPlant (read in the constructor only).
         robot: HumanoidHandles (ft_sensor_frame per side).
         params: ZmpFromFootWrenchesParams.
+        period: s, the sample period.
+        offset: s, the first periodic sample's time.
     """
 
-    def __init__(self, plant, robot, params=None):
+    def __init__(self, plant, robot, params=None, period=1e-3, offset=0.0):
         super().__init__()
         params = params or ZmpFromFootWrenchesParams()
         self._threshold = params.force_threshold
@@ -162,21 +156,20 @@ class ZmpFromFootWrenches(LeafSystem):
             "body_poses",
             AbstractValue.Make([plant.world_body().EvalPoseInWorld(context)]),
         )
-        cops = [(f"cop_{s}", 2, lambda r, i=i: r.cop[i]) for i, s in enumerate(SIDES)]
-        (
-            self._zmp_port,
-            self._valid_port,
-            *self._cop_ports,
-            self._foot_forces_port,
-        ) = DeclareCachedVectorOutputs(
-            self,
-            "zmp_from_foot_wrenches",
-            _FootWrenchZmp,
-            self._calc,
-            [("zmp_measured", 2, lambda r: r.zmp), ("zmp_valid", 1, lambda r: r.valid)]
-            + cops
-            + [("foot_normal_forces", len(SIDES), lambda r: r.foot_normal_forces)],
+        self._zmp, self._valid, *self._cops, self._forces = (
+            self.DeclareDiscreteState(size) for size in (2, 1, 2, 2, len(SIDES))
         )
+        self._zmp_port = self.DeclareStateOutputPort("zmp_measured", self._zmp)
+        self._valid_port = self.DeclareStateOutputPort("zmp_valid", self._valid)
+        self._cop_ports = [
+            self.DeclareStateOutputPort(f"cop_{s}", g)
+            for s, g in zip(SIDES, self._cops)
+        ]
+        self._foot_forces_port = self.DeclareStateOutputPort(
+            "foot_normal_forces", self._forces
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(period, offset, self._sample)
+        self.DeclareInitializationDiscreteUpdateEvent(self._sample)
 
     def get_wrench_input_port(self, side):
         return self._wrench_ports[SIDES.index(side)]
@@ -196,8 +189,10 @@ class ZmpFromFootWrenches(LeafSystem):
     def get_foot_normal_forces_output_port(self):
         return self._foot_forces_port
 
-    def _calc(self, context, value):
-        result = value.get_mutable_value()
+    def _sample(self, context, state):
+        zmp = state.get_mutable_vector(self._zmp).get_mutable_value()
+        valid = state.get_mutable_vector(self._valid).get_mutable_value()
+        forces = state.get_mutable_vector(self._forces).get_mutable_value()
         poses = self._body_poses_port.Eval(context)
         N_x = N_y = f_z = 0.0
         x_mid = y_mid = 0.0
@@ -222,32 +217,37 @@ class ZmpFromFootWrenches(LeafSystem):
             x_mid, y_mid = x_mid + 0.5 * x, y_mid + 0.5 * y
             nx = tx + y * fz - d * fy  # moment about (0, 0, z_ground)
             ny = ty + d * fx - x * fz
-            result.foot_normal_forces[i] = fz
-            cop = result.cop[i]
+            forces[i] = fz
+            cop = state.get_mutable_vector(self._cops[i]).get_mutable_value()
             if fz > self._threshold:
                 cop[0], cop[1] = -ny / fz, nx / fz
                 N_x, N_y, f_z = N_x + nx, N_y + ny, f_z + fz
             else:
                 cop[0], cop[1] = x, y
         if f_z > 0.0:
-            result.zmp[0], result.zmp[1], result.valid[0] = -N_y / f_z, N_x / f_z, 1.0
+            zmp[0], zmp[1], valid[0] = -N_y / f_z, N_x / f_z, 1.0
         else:
-            result.zmp[0], result.zmp[1], result.valid[0] = x_mid, y_mid, 0.0
+            zmp[0], zmp[1], valid[0] = x_mid, y_mid, 0.0
 
 
 def AddFootWrenchZmp(builder, plant, robot, sensor_params=None, zmp_params=None):
-    """Adds FootWrenchSensor and ZmpFromFootWrenches, wired to `plant`.
+    """Adds FootWrenchSensor and ZmpFromFootWrenches, wired to `plant`; the
+    ZMP samples the sensors at their period and offset.
 
     Returns:
         (sensor, zmp): the two systems, named "foot_wrench_sensor" and
         "zmp_from_foot_wrenches".
     """
+    sensor_params = sensor_params or FootWrenchSensorParams()
     sensor = builder.AddNamedSystem(
         "foot_wrench_sensor",
         FootWrenchSensor(robot.ft_sensor_joint_index, sensor_params),
     )
     zmp = builder.AddNamedSystem(
-        "zmp_from_foot_wrenches", ZmpFromFootWrenches(plant, robot, zmp_params)
+        "zmp_from_foot_wrenches",
+        ZmpFromFootWrenches(
+            plant, robot, zmp_params, sensor_params.period, sensor_params.offset
+        ),
     )
     builder.Connect(
         plant.get_reaction_forces_output_port(),

@@ -1,4 +1,5 @@
-"""Seeded sensor noise: reproducible by seed, with no hidden global state.
+"""Seeded sensor noise: reproducible by seed, with no hidden global state,
+and the white-noise level of a sensor sampled at a given period.
 
 Drake's RandomSource seeds each instance from a process-wide counter (pydrake
 1.51 has no per-instance seed), so the sensors draw from a counter-based
@@ -6,9 +7,46 @@ generator instead: sample k of (seed, stream) is the same whatever the order
 of calls, contexts or systems.
 """
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import ValueProducer
+
+
+def white_noise_std(density, period):
+    """Per-sample std of white noise of one-sided density ``density`` (unit
+    per sqrt(Hz)) read at ``period`` (s) through the Nyquist bandwidth B =
+    1 / (2 period): density sqrt(B).
+
+    Its variance density^2 / (2 period) scales with 1 / period: the mean of
+    n samples of period h, which a sensor delivering every n h averages, has
+    the variance of one sample of period n h. The integral of the noise
+    therefore grows as density sqrt(T / 2) whatever the period (an angle
+    random walk for a gyro).
+    """
+    return float(density) / math.sqrt(2.0 * period)
+
+
+def white_noise_density(std, period):
+    """The density (unit per sqrt(Hz)) of white noise whose samples at
+    ``period`` (s) have std ``std``: the inverse of white_noise_std."""
+    return float(std) * math.sqrt(2.0 * period)
+
+
+class SampleIndex:
+    """The sample a time falls in, for a sensor sampled every ``period`` (s)
+    from ``offset`` (s) on: 0 before the offset (the start), k >= 1 from
+    offset + (k - 1) period on. A time within a millionth of a period before
+    a sample instant counts as the instant (the simulator's event times
+    carry rounding)."""
+
+    def __init__(self, period, offset=0.0):
+        self.period, self.offset = float(period), float(offset)
+
+    def __call__(self, t) -> int:
+        n = (t - self.offset) / self.period + 1e-6
+        return 0 if n < 0.0 else math.floor(n) + 1
 
 
 class CounterGaussian:
