@@ -12,10 +12,13 @@ from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,
     STAND,
     ContactSchedule,
+    ContactScheduleTrajectory,
     ContactScheduleVector,
     DeclareContactScheduleOutputPort,
     contact_schedule_selection,
+    contact_schedule_table,
     contact_schedule_vector,
+    sample_times,
 )
 from zmpwalk.systems.planning.scenario import ScenarioError, load_scenario
 
@@ -148,3 +151,46 @@ def test_output_port_gives_the_phase_at_the_context_time(kim):
         expected = contact_schedule_vector(schedule.phase_at(t), t)
         np.testing.assert_array_equal(source.port.Eval(context), np.asarray(expected))
     assert ContactScheduleVector(source.port.Eval(context)).phase == STAND
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_table_equals_the_vector_of_each_sample(name):
+    """contact_schedule_table row k is exactly contact_schedule_vector of
+    the phase at t_k, at every control sample of the scenario and past its
+    end."""
+    s = load_scenario(name)
+    schedule = ContactSchedule.FromScenario(s, double_support=0.1)
+    t = np.append(sample_times(schedule.duration, s.dt), schedule.duration + 1.0)
+    table = contact_schedule_table(schedule, t)
+    expected = [np.asarray(contact_schedule_vector(schedule.phase_at(x), x)) for x in t]
+    np.testing.assert_array_equal(table, expected)
+
+
+def test_trajectory_gives_each_sample_at_its_instant(kim):
+    """ContactScheduleTrajectory at t_k, and a rounding error either side of
+    it, is exactly sample k of the table (a 1e-15 s miss would read a
+    neighbour's phase through a first-order hold); past the end it holds the
+    last sample."""
+    schedule = ContactSchedule.FromScenario(kim)
+    t = sample_times(schedule.duration, kim.dt)
+    table = contact_schedule_table(schedule, t)
+    trajectory = ContactScheduleTrajectory(schedule, kim.dt)
+    for k, t_k in enumerate(t):
+        for x in (np.nextafter(t_k, -1.0), t_k, np.nextafter(t_k, 1e3)):
+            np.testing.assert_array_equal(trajectory.value(x).ravel(), table[k])
+    np.testing.assert_array_equal(trajectory.value(t[-1] + 1.0).ravel(), table[-1])
+
+
+def test_sampled_port_reads_the_table(kim):
+    """With a sample period, the declared port gives the vector of sample
+    round(t / dt) (contact_schedule_vector of the phase at t_k = k dt, where
+    k dt is sample_times' t_k), also off the instant by a rounding error."""
+    schedule = ContactSchedule.FromScenario(kim)
+    source = LeafSystem()
+    port = DeclareContactScheduleOutputPort(source, schedule, kim.dt)
+    context = source.CreateDefaultContext()
+    t = sample_times(schedule.duration, kim.dt)
+    for k in (0, 240, 380, 600, len(t) - 1):
+        context.SetTime(t[k] + 1e-12)
+        expected = contact_schedule_vector(schedule.phase_at(t[k]), t[k])
+        np.testing.assert_array_equal(port.Eval(context), np.asarray(expected))

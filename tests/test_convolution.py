@@ -121,6 +121,29 @@ def test_printed_recursions_are_wrong():
     assert np.abs(printed_future - future_term(u, c, r, np.zeros(1))).max() > 1e-4
 
 
+def test_recursions_equal_scipy_lfilter_bit_for_bit():
+    """past_term and future_term (a first-order filter over Python floats)
+    give exactly the floats of scipy.signal.lfilter with lfilter_zi's
+    stationary start, the form they replace, on a random 2-axis reference;
+    and future_term with a given end value too."""
+    import scipy.signal
+
+    c, r, _ = kernel("kim", T, Z, G)
+    u = np.cumsum(np.random.default_rng(3).normal(0.0, 1e-2, (500, 2)), axis=0)
+    b, a = [0.0, c * r], [1.0, -r]
+    zi = scipy.signal.lfilter_zi(b, a)[:, None] * u[:1]
+    past = scipy.signal.lfilter(b, a, u, axis=0, zi=zi)[0]
+    np.testing.assert_array_equal(past_term(u, c, r), past)
+    b, rev = [c], u[::-1]
+    zi = scipy.signal.lfilter_zi(b, a)[:, None] * rev[:1]
+    future = scipy.signal.lfilter(b, a, rev, axis=0, zi=zi)[0][::-1]
+    np.testing.assert_array_equal(future_term(u, c, r), future)
+    end = np.array([0.3, -0.1])
+    zi = (end - c * u[-1])[None, :]
+    future = scipy.signal.lfilter(b, a, rev, axis=0, zi=zi)[0][::-1]
+    np.testing.assert_array_equal(future_term(u, c, r, end), future)
+
+
 def test_kim_comparison_reproduced():
     """Kim's Fig. 4 numbers and ordering on kim-three-steps: offline <=
     0.03 mm (paper 0.018), online N = 320 <= 2 mm (paper 1.351)."""

@@ -2,86 +2,78 @@
 preview control, Drake's ZmpPlanner, and Shibuya's LIPM + LPM planner; the
 ports they share are in ``planner_ports``."""
 
-from zmpwalk.systems.pattern.com_pattern import ComPattern, cart_table_zmp, zmp_error
-from zmpwalk.systems.pattern.convolution import (
-    KERNELS,
-    ConvolutionGenerator,
-    convolution_offline,
-    convolution_online,
-    future_term,
-    kernel,
-    online_error_floor,
-    past_term,
-    step_response,
-    window_weights,
-)
-from zmpwalk.systems.pattern.drake_zmp import (
-    DEFAULT_R,
-    drake_zmp_pattern,
-    plan_zmp,
-    sample_zmp_plan,
-)
-from zmpwalk.systems.pattern.generators import (
-    DEFAULT_PREVIEW_S,
-    METHODS,
-    PatternRun,
-    generate_pattern,
-    reference_of,
-)
-from zmpwalk.systems.pattern.lpm_pendulum import (
-    double_support_time,
-    in_stable_region,
-    integrated_double_support,
-    lipm_state,
-    lpm_state,
-    lpm_zmp,
-    pendulum_height,
-    pendulum_point,
-    periodic_double_support_time,
-    periodic_speed,
-)
-from zmpwalk.systems.pattern.lpm_plan import (
-    PlanError,
-    PlanSample,
-    WalkPlan,
-    plan_walk,
-    scenario_double_support_time,
-    support_interval,
-)
-from zmpwalk.systems.pattern.lpm_planner import LpmPlanner
-from zmpwalk.systems.pattern.lpm_segments import (
-    LipmSegment,
-    LpmSegment,
-    RestSegment,
-    ZmpShiftSegment,
-)
-from zmpwalk.systems.pattern.lpm_stop import (
-    StopError,
-    StopMotion,
-    orbital_energy,
-    plan_stop,
-    stop_crossing_alpha,
-    stop_limit,
-    stop_margins,
-    stop_position,
-    stop_time,
-)
-from zmpwalk.systems.pattern.planner_ports import COM_PORTS, ComSource, WalkPlanner
-from zmpwalk.systems.pattern.preview import (
-    PREVIEW_TIME,
-    PreviewGains,
-    cart_table_model,
-    preview_gains,
-    preview_pattern,
-    preview_steps,
-    preview_window_samples,
-)
-from zmpwalk.systems.pattern.sagittal_planner import (
-    PLANNERS,
-    MakeSagittalPlan,
-    PatternPlanner,
-    SagittalPlan,
-)
+import importlib
+
+# Each public name and the module that defines it, imported on first use
+# (PEP 562): importing one module of the package does not import them all.
+_MODULES = {
+    "ComPattern": "com_pattern",
+    "cart_table_zmp": "com_pattern",
+    "zmp_error": "com_pattern",
+    "KERNELS": "convolution",
+    "ConvolutionGenerator": "convolution",
+    "convolution_offline": "convolution",
+    "convolution_online": "convolution",
+    "future_term": "convolution",
+    "kernel": "convolution",
+    "online_error_floor": "convolution",
+    "past_term": "convolution",
+    "step_response": "convolution",
+    "window_weights": "convolution",
+    "DEFAULT_R": "drake_zmp",
+    "drake_zmp_pattern": "drake_zmp",
+    "plan_zmp": "drake_zmp",
+    "sample_zmp_plan": "drake_zmp",
+    "DEFAULT_PREVIEW_S": "generators",
+    "METHODS": "generators",
+    "PatternRun": "generators",
+    "generate_pattern": "generators",
+    "reference_of": "generators",
+    "double_support_time": "lpm_pendulum",
+    "in_stable_region": "lpm_pendulum",
+    "integrated_double_support": "lpm_pendulum",
+    "lipm_state": "lpm_pendulum",
+    "lpm_state": "lpm_pendulum",
+    "lpm_zmp": "lpm_pendulum",
+    "pendulum_height": "lpm_pendulum",
+    "pendulum_point": "lpm_pendulum",
+    "periodic_double_support_time": "lpm_pendulum",
+    "periodic_speed": "lpm_pendulum",
+    "PlanError": "lpm_plan",
+    "PlanSample": "lpm_plan",
+    "WalkPlan": "lpm_plan",
+    "plan_walk": "lpm_plan",
+    "scenario_double_support_time": "lpm_plan",
+    "support_interval": "lpm_plan",
+    "LpmPlanner": "lpm_planner",
+    "LipmSegment": "lpm_segments",
+    "LpmSegment": "lpm_segments",
+    "RestSegment": "lpm_segments",
+    "ZmpShiftSegment": "lpm_segments",
+    "StopError": "lpm_stop",
+    "StopMotion": "lpm_stop",
+    "orbital_energy": "lpm_stop",
+    "plan_stop": "lpm_stop",
+    "stop_crossing_alpha": "lpm_stop",
+    "stop_limit": "lpm_stop",
+    "stop_margins": "lpm_stop",
+    "stop_position": "lpm_stop",
+    "stop_time": "lpm_stop",
+    "COM_PORTS": "planner_ports",
+    "ComSource": "planner_ports",
+    "WalkPlanner": "planner_ports",
+    "PREVIEW_TIME": "preview",
+    "PreviewGains": "preview",
+    "cart_table_model": "preview",
+    "preview_gains": "preview",
+    "preview_pattern": "preview",
+    "preview_steps": "preview",
+    "preview_window_samples": "preview",
+    "PLANNERS": "sagittal_planner",
+    "MakeSagittalPlan": "sagittal_planner",
+    "PatternPlanner": "sagittal_planner",
+    "SagittalPlan": "sagittal_planner",
+}
 
 __all__ = [
     "COM_PORTS",
@@ -151,3 +143,16 @@ __all__ = [
     "window_weights",
     "zmp_error",
 ]
+
+
+def __getattr__(name):
+    module = _MODULES.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

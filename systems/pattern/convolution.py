@@ -33,7 +33,6 @@ Improvements:
 """
 
 import numpy as np
-import scipy.signal
 
 from zmpwalk.systems.pattern.com_pattern import ComPattern
 from zmpwalk.systems.pattern.planner_ports import ComSource
@@ -61,24 +60,47 @@ def kernel(kind: str, dt: float, com_height: float, gravity: float = 9.81):
     raise ValueError(f"kernel must be one of {KERNELS}, got '{kind}'")
 
 
+def _first_order_filter(u, b0, b1, a1, z0):
+    """y[n] = b0 u[n] + z[n-1], z[n] = b1 u[n] - a1 y[n], from z[-1] = z0, per
+    column of u (M, k): scipy.signal.lfilter([b0, b1], [1, a1], u, axis=0,
+    zi=z0) in its own operation order (the same floats), as a loop over
+    Python floats, which costs milliseconds here and spares importing
+    scipy.signal (half a second)."""
+    y = np.empty_like(u, dtype=float)
+    for j, column in enumerate(np.asarray(u, dtype=float).T.tolist()):
+        z = float(z0[j])
+        out = []
+        for x in column:
+            y_n = b0 * x + z
+            z = b1 * x - a1 * y_n
+            out.append(y_n)
+        y[:, j] = out
+    return y
+
+
+def _steady_state(b0, b1, a1):
+    """scipy.signal.lfilter_zi([b0, b1], [1, a1]): the z of a unit input held
+    forever (I - A) z = B - A_1 b0, a 1 x 1 solve."""
+    return (b1 - a1 * b0) / (1.0 + a1)
+
+
 def past_term(u: np.ndarray, c: float, r: float) -> np.ndarray:
     """x_past[n] = sum_{k>=1} u[n-k] c r^k by eq. 29, standing still before
     n = 0 (u[n<0] = u[0])."""
-    b, a = [0.0, c * r], [1.0, -r]
-    zi = scipy.signal.lfilter_zi(b, a)[:, None] * u[:1]
-    return scipy.signal.lfilter(b, a, u, axis=0, zi=zi)[0]
+    b0, b1, a1 = 0.0, c * r, -r
+    return _first_order_filter(u, b0, b1, a1, _steady_state(b0, b1, a1) * u[0])
 
 
 def future_term(u: np.ndarray, c: float, r: float, end=None) -> np.ndarray:
     """x_future[n] = sum_{k>=0} u[n+k] c r^k by eq. 31, run backwards from
     x_future[M-1] = ``end`` (default: standing still after the end)."""
-    b, a = [c], [1.0, -r]
+    b0, b1, a1 = c, 0.0, -r
     reverse = u[::-1]
     if end is None:
-        zi = scipy.signal.lfilter_zi(b, a)[:, None] * reverse[:1]
+        z0 = _steady_state(b0, b1, a1) * reverse[0]
     else:
-        zi = (np.asarray(end) - c * u[-1])[None, :]
-    return scipy.signal.lfilter(b, a, reverse, axis=0, zi=zi)[0][::-1]
+        z0 = np.asarray(end) - c * u[-1]
+    return _first_order_filter(reverse, b0, b1, a1, z0)[::-1]
 
 
 def _pattern(t, u, x_future, x_past, c, rate, lambda_squared):
@@ -143,6 +165,8 @@ def convolution_online(
     u = np.asarray(zmp_ref, dtype=float)
     weights = window_weights(kind, preview_samples, dt, com_height, gravity, tail)
     x_past = past_term(u, c, r)
+    import scipy.signal  # only here: it costs half a second to import
+
     padded = np.vstack([u, np.repeat(u[-1:], preview_samples, axis=0)])
     # The window sum is a correlation with the weights, one pass per axis.
     x_future = np.column_stack(

@@ -11,7 +11,6 @@ import numpy as np
 
 from zmpwalk.systems.pattern.com_pattern import ComPattern, zmp_error
 from zmpwalk.systems.pattern.convolution import convolution_offline, convolution_online
-from zmpwalk.systems.pattern.lpm_plan import scenario_double_support_time
 from zmpwalk.systems.planning.scenario import Scenario
 from zmpwalk.systems.planning.zmp_reference import ZmpReference
 
@@ -91,6 +90,10 @@ def reference_of(scenario: Scenario) -> ZmpReference:
     time takes the one its LPM pendulum gives (Shibuya eq. 12)."""
     double_support = None
     if scenario.double_support is None and scenario.lpm is not None:
+        # Only here: the LPM planner imports scipy.integrate and
+        # scipy.optimize (a second), which no other walk needs.
+        from zmpwalk.systems.pattern.lpm_plan import scenario_double_support_time
+
         double_support = scenario_double_support_time(scenario)
     return ZmpReference.FromScenario(scenario, double_support=double_support)
 

@@ -53,8 +53,6 @@ constant CoM height on its output; the tests build it from ``PreviewGains``).
 import dataclasses
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 from pydrake.math import DiscreteAlgebraicRiccatiEquation
 
 from zmpwalk.systems.pattern.com_pattern import ComPattern
@@ -285,6 +283,8 @@ def preview_pattern(
             tail=tail,
             integral_gain=integral_gain,
         )
+    import scipy.signal  # only here: it costs half a second to import
+
     M, N = len(reference), gains.preview_steps
     padded = np.vstack([reference, np.repeat(reference[-1:], N, axis=0)])
     feedforward = np.column_stack(
@@ -318,6 +318,8 @@ def _zero_state_response(F, G, drive):
     the exact response. A transfer-function ``lfilter`` on the poles near 1
     lost 1e-9 m; this stays within 1e-13 m of a long-double loop.
     """
+    import scipy.signal
+
     T, U = scipy.linalg.schur(F.astype(complex), output="complex")
     h = (U.conj().T @ G).ravel()
     n, samples = len(F), len(drive)
