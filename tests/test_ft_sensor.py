@@ -62,23 +62,25 @@ def test_foot_wrench_sensor_noise_bias_saturation_and_seed():
     assert not np.allclose(_run(params, period)[0], right)
 
 
-def test_noise_variance_scales_with_one_over_the_period():
-    """Read every 5 ms instead of every 1 ms, the same densities give
-    samples of a fifth of the variance: each std is white_noise_std of the
-    density at the period (5%), and a sample holds from its instant to the
-    next (read 2 ms after an instant, the same values)."""
+def test_noise_variance_is_that_of_the_sensors_own_sample():
+    """Read every 1 ms or every 5 ms, a reading has the variance of one
+    sample at the sensor's sample_period: its std is white_noise_std of the
+    density at sample_period (5%), whatever the read period. A sample holds
+    from its instant to the next (read 2 ms after an instant, the same
+    values)."""
     density = 0.02  # N/sqrt(Hz)
-    stds = []
-    for period in (1e-3, 5e-3):
-        params = FootWrenchSensorParams(
-            period=period, force_noise_density=density, torque_noise_density=density
-        )
-        right, _ = _run(params, period, duration=10.0)
-        stds.append(right.std(axis=0))
-        np.testing.assert_allclose(
-            stds[-1], white_noise_std(density, period), rtol=0.05
-        )
-    np.testing.assert_allclose(stds[1] ** 2 / stds[0] ** 2, 0.2, rtol=0.1)
+    for sample_period in (1e-3, 5e-3):
+        for period in (1e-3, 5e-3):
+            params = FootWrenchSensorParams(
+                period=period,
+                sample_period=sample_period,
+                force_noise_density=density,
+                torque_noise_density=density,
+            )
+            right, _ = _run(params, period, duration=10.0)
+            np.testing.assert_allclose(
+                right.std(axis=0), white_noise_std(density, sample_period), rtol=0.05
+            )
     params = FootWrenchSensorParams(
         period=5e-3, offset=3e-3, force_noise_density=density, seed=1
     )

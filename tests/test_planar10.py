@@ -25,6 +25,8 @@ from zmpwalk.models.planar10 import (
     SetPlanar10Posture,
     standing_posture,
 )
+from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 # Shibuya Table I: mass [kg], length [m], CoG from upper joint [m].
 TABLE_I = {
@@ -74,7 +76,7 @@ def test_link_masses_and_cog_offsets(standing_plant):
     """Each body's mass and world CoG at the zero pose follow Table I's chain."""
     _, plant, _, robot = standing_plant
     context = plant.CreateDefaultContext()
-    robot.base_joint.set_pose(context, [0.0, 0.0], 0.0)
+    robot.floating_joint.set_pose(context, [0.0, 0.0], 0.0)
     masses_times_heights = 0.0
     for side, y in (("left", 0.08), ("right", -0.08)):
         for row in ("trunk",) + LEG_ROWS:
@@ -141,7 +143,7 @@ def test_actuators_gains_and_contact_geometry(standing_plant):
     inspector = scene_graph.model_inspector()
     radius = planar10.CONTACT_SPHERE_RADIUS
     corners = []
-    for foot in (robot.left_foot, robot.right_foot):
+    for foot in (robot.sole["left"], robot.sole["right"]):
         ids = plant.GetCollisionGeometriesForBody(foot)
         assert len(ids) == 4
         p_FS = np.array([inspector.GetPoseInFrame(i).translation() for i in ids])
@@ -180,7 +182,7 @@ def test_standing_posture_puts_soles_flat(
     np.testing.assert_allclose(
         X_WT.translation()[[0, 2]], [expected_waist_x, waist_height], atol=1e-12
     )
-    for foot, x in ((robot.left_foot, x_left), (robot.right_foot, x_right)):
+    for foot, x in ((robot.sole["left"], x_left), (robot.sole["right"], x_right)):
         X_WF = plant.EvalBodyPoseInWorld(context, foot)
         np.testing.assert_allclose(X_WF.rotation().matrix(), np.eye(3), atol=1e-9)
         np.testing.assert_allclose(
@@ -191,7 +193,7 @@ def test_standing_posture_puts_soles_flat(
     # Bent knees, away from the straight-leg singularity, and inside the limits.
     knees = posture.joint_angles[[1, 4]]
     assert np.all(knees < -0.5)
-    for joint, angle in zip(robot.joints, posture.joint_angles, strict=True):
+    for joint, angle in zip(robot.leg_joints, posture.joint_angles, strict=True):
         assert joint.position_lower_limits()[0] < angle
         assert angle < joint.position_upper_limits()[0]
 
@@ -200,12 +202,12 @@ def test_angle_convention():
     """Positive hip swings the leg forward; positive base pitch leans back."""
     _, plant, _, robot = MakePlanar10Plant(add_ground=False)
     context = plant.CreateDefaultContext()
-    robot.joints[0].set_angle(context, 0.1)
-    p_WF = plant.EvalBodyPoseInWorld(context, robot.left_foot).translation()
+    robot.leg_joints[0].set_angle(context, 0.1)
+    p_WF = plant.EvalBodyPoseInWorld(context, robot.sole["left"]).translation()
     # The foot origin is on the ankle axis, thigh + calf below the hip.
     assert p_WF[0] == pytest.approx(0.60 * np.sin(0.1), abs=1e-12)
-    robot.joints[0].set_angle(context, 0.0)
-    robot.base_joint.set_pose(context, [0.0, 0.0], 0.1)
+    robot.leg_joints[0].set_angle(context, 0.0)
+    robot.floating_joint.set_pose(context, [0.0, 0.0], 0.1)
     pitch = RollPitchYaw(plant.EvalBodyPoseInWorld(context, robot.trunk).rotation())
     assert pitch.pitch_angle() == pytest.approx(-0.1, abs=1e-12)
 
@@ -236,7 +238,7 @@ def test_stands_with_pd_holding_the_posture():
     assert np.linalg.norm(p_WCom - p_WCom_initial) < 5e-3
     X_WT = plant.EvalBodyPoseInWorld(plant_context, robot.trunk)
     assert X_WT.translation()[2] > 0.54
-    assert abs(robot.base_joint.get_rotation(plant_context)) < 0.01
+    assert abs(robot.floating_joint.get_rotation(plant_context)) < 0.01
     contact = plant.get_contact_results_output_port().Eval(plant_context)
     assert contact.num_point_pair_contacts() == 8
     world = plant.world_body().index()
@@ -249,6 +251,64 @@ def test_stands_with_pd_holding_the_posture():
     weight = TOTAL_MASS * GRAVITY
     assert f_robot[2] == pytest.approx(weight, rel=0.02)
     assert abs(f_robot[0]) < 0.02 * weight
+
+
+def test_ft_sensor_handles_are_the_ankle_welds(standing_plant):
+    """Per side the F/T handles name the weld ankle link -> foot, its joint
+    index, and its frame on the foot: the foot frame itself (on the ankle
+    axis); the foot is the sole body."""
+    _, plant, _, robot = standing_plant
+    for side in ("right", "left"):
+        joint = robot.ft_sensor_joints[side]
+        assert joint.type_name() == "weld"
+        assert joint.parent_body().name() == f"{side}_ankle"
+        assert joint.child_body() is robot.sole[side]
+        assert robot.sole[side].name() == f"{side}_foot"
+        assert robot.ft_sensor_joint_index[side] == int(joint.index())
+        frame = robot.ft_sensor_frame[side]
+        assert frame.body() is robot.sole[side]
+        assert frame.GetFixedPoseInBodyFrame().IsExactlyIdentity()
+
+
+def test_ankle_welds_measure_the_contact_zmp_standing():
+    """The ankle-roll welds as F/T sensors (ft_zmp): standing 1 s on feet at
+    x = 0.10 and -0.05 m with the waist at 0, the ZMP from the two sensors
+    is the contact results' within 1 um, each foot's ground normal force
+    (the sensor's load plus the 2 kg foot below it) the contact's within
+    1 mN, they sum to the weight within 0.1 %, and the ZMP is the CoM's x
+    within 0.5 mm (static balance)."""
+    builder, plant, _, robot = MakePlanar10Plant()
+    posture = standing_posture(0.55, 0.10, -0.05, waist_x=0.0)
+    source = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
+    builder.Connect(
+        source.get_output_port(),
+        plant.get_desired_state_input_port(robot.model_instance),
+    )
+    _, zmp = AddFootWrenchZmp(builder, plant, robot)
+    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in ("right", "left")])
+    simulator = Simulator(builder.Build())
+    root = simulator.get_mutable_context()
+    plant_context = plant.GetMyMutableContextFromRoot(root)
+    SetPlanar10Posture(plant, plant_context, robot, posture)
+    simulator.AdvanceTo(1.0)
+    zmp_context, truth_context = (
+        system.GetMyContextFromRoot(root) for system in (zmp, truth)
+    )
+    measured = zmp.get_zmp_measured_output_port().Eval(zmp_context)
+    forces = zmp.get_foot_normal_forces_output_port().Eval(zmp_context)
+    assert zmp.get_zmp_valid_output_port().Eval(zmp_context)[0] == 1.0
+    assert measured[0] == pytest.approx(
+        truth.get_zmp_output_port().Eval(truth_context)[0], abs=1e-6
+    )
+    np.testing.assert_allclose(
+        forces,
+        truth.get_foot_normal_forces_output_port().Eval(truth_context),
+        atol=1e-3,
+    )
+    assert forces.sum() == pytest.approx(TOTAL_MASS * GRAVITY, rel=1e-3)
+    p_WCom = plant.CalcCenterOfMassPositionInWorld(plant_context)
+    assert measured[0] == pytest.approx(p_WCom[0], abs=5e-4)
+    assert min(forces) > 150.0  # both feet loaded, x apart by 0.15 m
 
 
 def test_continuous_twin_linearizes_to_the_mass_matrix():

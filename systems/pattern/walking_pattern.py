@@ -35,7 +35,10 @@ from zmpwalk.systems.kinematics.whole_body_motion import (
 )
 from zmpwalk.systems.pattern.com_pattern import ComPattern
 from zmpwalk.systems.pattern.generators import DEFAULT_PREVIEW_S, sampled_generator
-from zmpwalk.systems.pattern.multibody_correction import CorrectForMultibody
+from zmpwalk.systems.pattern.multibody_correction import (
+    CorrectForMultibody,
+    MultibodyPattern,
+)
 from zmpwalk.systems.planning.contact_schedule import SINGLE, ContactSchedule
 from zmpwalk.systems.planning.swing_foot import DEFAULT_CLEARANCE, sample_feet
 from zmpwalk.systems.planning.zmp_reference import ZmpReference
@@ -66,8 +69,10 @@ class WalkingPattern:
 
     Args:
         schedule: the contact phases.
-        com_pattern: the (corrected) CoM pattern; its zmp_ref is the reference.
-        com_height: m, the CoM's constant height.
+        com_pattern: the (corrected) pattern of the IK's task point, the CoM
+            (the waist for planar10: ``planar_pattern``); its zmp_ref is the
+            reference.
+        com_height: m, the task point's constant height.
         feet: {"left": (M, 3), "right": (M, 3)} foot-frame positions (m).
         motion: the nominal robot's whole-body motion.
         zmp_multibody: (M, 2) the ZMP that motion needs (m).
@@ -78,7 +83,7 @@ class WalkingPattern:
         window: (M,) bool, the walking window (first lift-off to last
             touchdown).
         imu_acceleration: (M, 3) the planned acceleration of the IMU frame
-            (m/s^2, world axes).
+            (m/s^2, world axes); None for a robot without one (planar10).
     """
 
     schedule: ContactSchedule
@@ -92,7 +97,7 @@ class WalkingPattern:
     joint_positions: np.ndarray
     joint_velocities: np.ndarray
     window: np.ndarray
-    imu_acceleration: np.ndarray
+    imu_acceleration: np.ndarray | None = None
 
     @property
     def t(self) -> np.ndarray:
@@ -113,6 +118,35 @@ class WalkingPattern:
         """(M, 3) the CoM (m)."""
         com = self.com_pattern.com
         return np.column_stack([com, np.full(len(com), self.com_height)])
+
+    @classmethod
+    def FromCorrection(
+        cls,
+        schedule: ContactSchedule,
+        corrected: MultibodyPattern,
+        com_height,
+        feet,
+        joint_states,
+        window,
+        imu_acceleration=None,
+    ) -> "WalkingPattern":
+        """The pattern of a multibody correction's result (its pattern,
+        motion, ZMP and error history), with the joint references
+        ``joint_states`` = (positions, velocities) and the fields above."""
+        return cls(
+            schedule=schedule,
+            com_pattern=corrected.pattern,
+            com_height=com_height,
+            feet=feet,
+            motion=corrected.motion,
+            zmp_multibody=corrected.zmp_multibody,
+            generator_zmp=corrected.generator_zmp,
+            rms_error_history=corrected.rms_error_history,
+            joint_positions=joint_states[0],
+            joint_velocities=joint_states[1],
+            window=window,
+            imu_acceleration=imu_acceleration,
+        )
 
     def JointStateTrajectory(self, time_offset=0.0) -> PiecewisePolynomial:
         """[q; v] of the leg joints as a first-order hold, shifted by
@@ -184,17 +218,12 @@ def PlanWalkingPattern(
         ik.plant.SetPositions(context, q_k)
         p_WImu[k] = ik.robot.imu_frame.CalcPoseInWorld(context).translation()
     imu_acceleration = np.gradient(np.gradient(p_WImu, dt, axis=0), dt, axis=0)
-    return WalkingPattern(
-        schedule=reference.schedule,
-        com_pattern=corrected.pattern,
-        com_height=com_height,
-        feet=feet,
-        motion=motion,
-        zmp_multibody=corrected.zmp_multibody,
-        generator_zmp=corrected.generator_zmp,
-        rms_error_history=corrected.rms_error_history,
-        joint_positions=q,
-        joint_velocities=np.gradient(q, dt, axis=0),
-        window=window,
-        imu_acceleration=imu_acceleration,
+    return WalkingPattern.FromCorrection(
+        reference.schedule,
+        corrected,
+        com_height,
+        feet,
+        (q, np.gradient(q, dt, axis=0)),
+        window,
+        imu_acceleration,
     )

@@ -36,8 +36,12 @@ class FootWrenchSensorParams:
         period: s, sample period: the period its consumer reads it at.
         offset: s, the first periodic sample's time; sample k >= 1 is taken
             at offset + (k - 1) period (sample 0 at the start).
+        sample_period: s, the period the sensor itself samples at (1 kHz):
+            a reading is one such sample, without an anti-aliasing filter,
+            whatever the period it is read at.
         force_noise_density: N/sqrt(Hz), white noise per force axis; a
-            sample's std is ``noise.white_noise_std`` of it at ``period``.
+            reading's std is ``noise.white_noise_std`` of it at
+            ``sample_period``.
         torque_noise_density: N m/sqrt(Hz), the same per torque axis.
         bias_right, bias_left: [N m x3, N x3], constant offsets of each sensor.
         force_limit: N, each force axis saturates at +-force_limit.
@@ -47,6 +51,7 @@ class FootWrenchSensorParams:
 
     period: float = 1e-3
     offset: float = 0.0
+    sample_period: float = 1e-3
     force_noise_density: float = 0.0
     torque_noise_density: float = 0.0
     bias_right: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 6)
@@ -65,9 +70,9 @@ class FootWrenchSensor(LeafSystem):
     bias + std n_k): n_k are standard normals from the seed for the sample k
     that t falls in (sample 0 before ``offset``, sample k >= 1 from offset +
     (k - 1) period on), and std is the white-noise std of the densities at
-    the period: read every 5 ms rather than every 1 ms, a sample has a fifth
-    of the variance, as it would after the sensor's anti-aliasing filter
-    (``noise.white_noise_std``).
+    the sensor's own sample period (``noise.white_noise_std``): read every
+    5 ms, a reading is one 1 kHz sample, as it is from a sensor without an
+    anti-aliasing filter, and has that sample's variance.
 
     Stateless (direct feedthrough): whoever reads it samples it, at the
     sample instants (``ZmpFromFootWrenches`` does, with the same period and
@@ -93,8 +98,9 @@ class FootWrenchSensor(LeafSystem):
         params = params or FootWrenchSensorParams()
         self._joint_indices = [int(joint_indices[s]) for s in SIDES]
         self._sample_index = SampleIndex(params.period, params.offset)
-        std = [white_noise_std(params.torque_noise_density, params.period)] * 3
-        std += [white_noise_std(params.force_noise_density, params.period)] * 3
+        h = params.sample_period
+        std = [white_noise_std(params.torque_noise_density, h)] * 3
+        std += [white_noise_std(params.force_noise_density, h)] * 3
         self._noise_std = np.array(std * 2)
         self._has_noise = bool(np.any(self._noise_std > 0.0))
         self._bias = np.array([params.bias_right, params.bias_left], dtype=float)

@@ -9,9 +9,11 @@ integrates: delta angles, delta velocities) down to its output rate. Here the
 averaging is exact and costs no Python at the plant's rate: Drake's
 ``DiscreteTimeIntegrator`` integrates the ideal signals at the plant's step
 (``AddImuNoise``), and `ImuNoise` differences the integrals once per output
-period. The white noise of the mean of n internal samples has the variance
-of one sample at the output period (``noise.white_noise_std``), so it is
-drawn once per output sample, at the output period's std.
+period. The internal samples are the integration steps: each carries its
+own bias and white noise at the integration step's std, drawn by the
+step's index (the same draws whatever the output period), and an output
+sample is their mean. That mean has the variance of one sample at the
+output period (``noise.white_noise_std``).
 """
 
 import dataclasses
@@ -24,7 +26,6 @@ from pydrake.systems.primitives import DiscreteTimeIntegrator
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.systems.sensors.noise import (
     DeclareGaussianScratch,
-    SampleIndex,
     white_noise_density,
     white_noise_std,
 )
@@ -86,12 +87,13 @@ def TypicalMemsImuNoise(seed=0):
 
 class ImuNoise(LeafSystem):
     """Delivers the IMU's samples from the integrals of the ideal gyro and
-    accelerometer signals: sample k at t_k is gyro_k = clip(w_k + b_k +
-    sigma_g n), b_{k+1} = b_k + sigma_b sqrt(period) n', accelerometer_k =
-    clip(f_k + b_a + sigma_a n''), where w_k and f_k are the means over the
-    integration steps since the previous sample (the integrals' increments
-    over the time they cover) and sigma the white-noise stds at the
-    period.
+    accelerometer signals: sample k at t_k is the mean over the integration
+    steps j since the previous sample of the internal samples, gyro_k =
+    clip(mean_j(w_j + b_j + sigma_g n_j)), b_{j+1} = b_j + sigma_b sqrt(h)
+    n'_j, accelerometer_k = clip(mean_j(f_j + b_a + sigma_a n''_j)): the
+    signals' means are the integrals' increments over the time they cover,
+    sigma are the white-noise stds at the integration step h, and the
+    normals n_j are drawn by the step's index j = t_j / h.
 
     .. pydrake_system::
 
@@ -112,14 +114,15 @@ class ImuNoise(LeafSystem):
     def __init__(self, params=None):
         super().__init__()
         p = params or ImuNoiseParams()
-        self._sample_index = SampleIndex(p.period, p.offset)
-        self._integration_step = p.integration_step
-        walk_std = p.gyro_bias_random_walk * math.sqrt(p.period)
+        h = p.integration_step
+        self._integration_step = h
+        walk_std = p.gyro_bias_random_walk * math.sqrt(h)
         self._stds = np.array(
-            [white_noise_std(p.gyro_noise_density, p.period)] * 3
-            + [white_noise_std(p.accel_noise_density, p.period)] * 3
+            [white_noise_std(p.gyro_noise_density, h)] * 3
+            + [white_noise_std(p.accel_noise_density, h)] * 3
             + [walk_std] * 3
         )
+        self._noise = np.zeros(6)  # scratch: the internal samples' noise sum
         self._accel_bias = np.array(p.accel_bias, dtype=float)
         self._limits = (p.gyro_limit, p.accel_limit)
         self._has_noise = bool(np.any(self._stds > 0.0))
@@ -164,7 +167,8 @@ class ImuNoise(LeafSystem):
         # update at t too, after this reads them).
         h = self._integration_step
         covered = h * math.ceil(t / h - 1e-6)
-        elapsed = covered - last[6]
+        last_covered = last[6]
+        elapsed = covered - last_covered
         if elapsed <= 0.0:  # a sample at the start: no signal averaged yet
             return
         gyro = discrete_state.get_mutable_vector(self._gyro_group).get_mutable_value()
@@ -177,13 +181,27 @@ class ImuNoise(LeafSystem):
         gyro /= elapsed
         accel /= elapsed
         last[:3], last[3:6], last[6] = w_integral, f_integral, covered
-        gyro += bias
         accel += self._accel_bias
         if self._has_noise:
-            n = self._stds * self._gaussian.Eval(context).draw(self._sample_index(t))
-            gyro += n[:3]
-            accel += n[3:6]
-            bias += n[6:]
+            # The internal samples j of the steps covered, each with its own
+            # bias; their mean noise and bias are added to the means.
+            gaussian, noise, stds = (
+                self._gaussian.Eval(context),
+                self._noise,
+                self._stds,
+            )
+            first, end = round(last_covered / h), round(covered / h)
+            noise[:] = 0.0
+            for j in range(first, end):
+                n = stds * gaussian.draw(j)
+                noise[:3] += bias
+                noise += n[:6]
+                bias += n[6:]
+            noise /= end - first
+            gyro += noise[:3]
+            accel += noise[3:]
+        else:
+            gyro += bias
         # np.minimum/maximum: np.clip costs several us on 3 entries.
         gyro_limit, accel_limit = self._limits
         np.minimum(gyro, gyro_limit, out=gyro)
