@@ -6,14 +6,20 @@
    same reference.
 3. The online ConvolutionGenerator inside a Simulator: microseconds per tick,
    net of the reference source and logger it runs with.
-4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor,
-   with and without the Meshcat recording of the replay.
+4. The walks (``bench_walks``): the humanoid's default walk and planar10's
+   shibuya-table3-lpm walk against their plants alone replaying the same
+   joint references, and a humanoid walk's process overhead.
 """
 
 import time
 from pathlib import Path
 
 import numpy as np
+
+# Loaded, the generators filter with scipy.signal at every size (a process
+# that has not loaded it filters short inputs in Python): the throughput
+# below is of that filter.
+import scipy.signal  # noqa: F401
 from pydrake.planning import ZmpPlanner
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -154,28 +160,12 @@ def online_tick(preview_samples=320) -> dict:
     }
 
 
-def planar_walk() -> list[dict]:
-    from zmpwalk.diagrams.planar_walk import PlanarWalkOptions, simulate_planar_walk
-
-    scenario = load_scenario("shibuya-table3-lpm")
-    rows = []
-    for record in (False, True):
-        options = PlanarWalkOptions(planner="lpm", record=record, quiet=True)
-        m = simulate_planar_walk(scenario, options).metrics
-        rows.append(
-            {
-                "walk": f"{scenario.name}, lpm, replay {'on' if record else 'off'}",
-                "simulated_s": m["simulated_s"],
-                "realtime_factor": m["realtime_factor"],
-            }
-        )
-    return rows
-
-
 def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
     """Runs the benchmarks, one progress line each unless ``quiet``; writes
     bench.json and bench.md into the folder ``out`` (replacing it whole) and
     returns the tables (markdown, four significant digits)."""
+    from zmpwalk.diagrams import bench_walks
+
     sizes = (
         [10_000, 100_000, 1_000_000]
         if quick
@@ -188,7 +178,18 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
         ),
         "long_walk": ("a 2000-step walk, against ZmpPlanner.Plan", long_walk),
         "online_tick": ("the online ConvolutionGenerator per tick", online_tick),
-        "planar_walk": ("the planar10 walk, replay off and on", planar_walk),
+        "humanoid_walk": (
+            "the humanoid's default walk, and its plant alone",
+            lambda: bench_walks.humanoid_walk_against_plant(),
+        ),
+        "planar_walk": (
+            "planar10's walk, and its plant alone",
+            lambda: bench_walks.planar_walk_against_plant(),
+        ),
+        "walk_overhead": (
+            "a humanoid walk's start-up and post-run work",
+            lambda: bench_walks.walk_overhead(),
+        ),
     }
     values = run_steps(list(steps.values()), quiet=quiet)
     results = dict(zip(steps, values))
@@ -223,12 +224,43 @@ def _tables(results: dict) -> str:
         f"| diagram: source + generator + logger | {g(tick['diagram_us_per_tick'])} |",
         f"| source + logger alone | {g(tick['source_and_logger_us_per_tick'])} |",
         f"| generator (difference) | {g(tick['generator_us_per_tick'])} |",
-        "",
-        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor |",
-        "|---|---:|---:|",
     ]
-    for r in results["planar_walk"]:
-        lines.append(
-            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x |"
-        )
+    lines += _walk_tables(results)
     return "\n".join(lines)
+
+
+def _walk_tables(results: dict) -> list[str]:
+    g = significant
+    lines = [
+        "",
+        "| walk (5 ms control) | plant step | simulated | realtime factor, wall "
+        "| realtime factor, CPU | plant alone, wall | plant alone, CPU "
+        "| walk / plant alone, wall | walk / plant alone, CPU |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for key, name in (
+        ("humanoid_walk", "humanoid, kaynov-ten-steps (default walk)"),
+        ("planar_walk", "planar10, shibuya-table3-lpm, lpm"),
+    ):
+        r = results[key]
+        lines.append(
+            f"| {name} | {g(r['plant_time_step_s'] * 1e3)} ms "
+            f"| {g(r['simulated_s'])} s "
+            f"| {g(r['walk_realtime_factor'])}x | {g(r['walk_realtime_factor_cpu'])}x "
+            f"| {g(r['replay_realtime_factor'])}x "
+            f"| {g(r['replay_realtime_factor_cpu'])}x "
+            f"| {g(r['walk_over_replay'])} | {g(r['walk_over_replay_cpu'])} |"
+        )
+    o = results["walk_overhead"]
+    lines += [
+        "",
+        "| `zmpwalk walk` (humanoid), besides the simulation | wall |",
+        "|---|---:|",
+        f"| in all (a fresh process less its simulation) | {g(o['total_s'])} s |",
+        f"| imports | {g(o['imports_s'])} s |",
+        f"| diagram build (the pattern planned) | {g(o['build_s'])} s |",
+        f"| metrics and figure | {g(o['post_run_s'])} s |",
+        f"| files (log.csv, walk.png, replay.html, options.yaml, metrics.json) "
+        f"| {g(o['files_s'])} s |",
+    ]
+    return lines

@@ -1,14 +1,18 @@
-"""``zmpwalk bench``'s humanoid walk figures: how fast the default walk runs
-against the plant alone, and what a walk costs besides its simulation.
+"""``zmpwalk bench``'s walk figures: how fast each walk runs against its
+plant alone, and what a walk costs besides its simulation.
 
-- **Walk against plant.** The default walk (kaynov-ten-steps, stabilizer,
-  sensor noise, the 2 cm trunk CoM offset) is simulated without the replay
-  recording; then the plant alone, at the same step and with the same model
-  error, replays the joint references the motors got (logged every control
-  period, a first-order hold) open-loop from a ``TrajectorySource``. The
-  walk's speed over the replay's is what the walk's systems cost; measured
-  in the same run, the ratio holds under the machine's load. Both are given
-  as realtime factors of the wall time and of the process's CPU time.
+- **Walk against plant.** Each walk is simulated without the replay
+  recording; then its plant alone, at the same step and with the same model
+  error, replays the joint references the motors got open-loop from a
+  ``TrajectorySource``, from the same initial posture: for the humanoid's
+  default walk (kaynov-ten-steps, stabilizer, sensor noise, the 2 cm trunk
+  CoM offset) the references logged every control period (a first-order
+  hold), for planar10's shibuya-table3-lpm walk its planned joint pattern.
+  The walk's speed over the replay's is what the walk's systems cost;
+  measured in the same run, the ratio holds under the machine's load. Both
+  are given as realtime factors of the wall time and of the process's CPU
+  time: on a machine whose cores other work shares, the wall time counts
+  the waits and the CPU time does not.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
@@ -36,12 +40,19 @@ from zmpwalk.diagrams.humanoid_walk import (
     MakeHumanoidWalkDiagram,
     simulate_humanoid_walk,
 )
+from zmpwalk.diagrams.planar_walk import (
+    MakePlanarWalkDiagram,
+    PlanarWalkOptions,
+    run_planar_walk,
+)
 from zmpwalk.diagrams.walk_result import write_walk_result
 from zmpwalk.models.humanoid import SIDES
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
+from zmpwalk.models.planar10 import MakePlanar10Plant
 from zmpwalk.systems.planning.scenario import load_scenario
 
 SCENARIO = "kaynov-ten-steps"
+PLANAR_SCENARIO = "shibuya-table3-lpm"
 # What `zmpwalk walk` imports before it runs a humanoid walk.
 WALK_IMPORTS = (
     "import zmpwalk.diagrams.cli, zmpwalk.diagrams.commands, "
@@ -62,62 +73,95 @@ def _feet_x(robot, context) -> float:
     return sum(x) / len(x)
 
 
-def replay_joint_references(h, run) -> dict:
-    """The plant of the walk ``h`` (same step, same model error) replaying
-    the desired state its motors got in ``run`` (the log, a first-order
-    hold), open-loop from the same initial posture. Returns the simulated
-    and the wall and CPU time (s) and the distance its feet walked (m)."""
-    log = run.logs["desired_state"]
-    builder = DiagramBuilder()
-    parts = AddHumanoidPlant(builder, h.options)
-    source = builder.AddNamedSystem(
-        "joint_references",
-        TrajectorySource(
-            PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
-        ),
-    )
+def _replay(builder, plant, robot, trajectory, set_posture, end_time) -> dict:
+    """Simulates ``plant`` (of ``robot``, in ``builder``) following the
+    desired state ``trajectory`` open-loop for ``end_time`` s from the
+    posture ``set_posture(plant_context)`` sets. Returns the simulated and
+    the wall and CPU time (s) and the distance the feet walked (m)."""
+    source = builder.AddNamedSystem("joint_references", TrajectorySource(trajectory))
     builder.Connect(
         source.get_output_port(),
-        parts.plant.get_desired_state_input_port(parts.robot.model_instance),
+        plant.get_desired_state_input_port(robot.model_instance),
     )
     simulator = Simulator(builder.Build())
-    context = parts.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    SetHumanoidPosture(parts.plant, context, parts.robot, h.q0, h.X_WPelvis0)
+    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    set_posture(context)
     simulator.Initialize()
-    start = _feet_x(parts.robot, context)
-    end_time = run.simulated
+    start = _feet_x(robot, context)
     _, wall, cpu = _timed(lambda: simulator.AdvanceTo(end_time))
     return {
         "simulated_s": end_time,
         "wall_s": wall,
         "cpu_s": cpu,
-        "distance_m": _feet_x(parts.robot, context) - start,
+        "distance_m": _feet_x(robot, context) - start,
     }
+
+
+def _against(walk: dict, replay: dict, plant_step: float) -> dict:
+    """The realtime factors (wall and CPU) of the timings ``walk`` and
+    ``replay`` (simulated_s, wall_s, cpu_s), the walk's over the replay's,
+    and the distance the replay walked."""
+    out = {"plant_time_step_s": plant_step, "simulated_s": walk["simulated_s"]}
+    for name, timing in (("walk", walk), ("replay", replay)):
+        for clock, key in (("", "wall_s"), ("_cpu", "cpu_s")):
+            factor = timing["simulated_s"] / timing[key]
+            out[f"{name}_realtime_factor{clock}"] = factor
+    for clock in ("", "_cpu"):
+        out[f"walk_over_replay{clock}"] = (
+            out[f"walk_realtime_factor{clock}"] / out[f"replay_realtime_factor{clock}"]
+        )
+    out["replay_distance_m"] = replay["distance_m"]
+    return out
 
 
 def humanoid_walk_against_plant(options: HumanoidWalkOptions | None = None) -> dict:
     """The walk of SCENARIO with ``options`` (default: the default walk)
-    without the replay recording, and the plant alone replaying its joint
-    references: their realtime factors (wall and CPU), the walk's over the
-    replay's, and the distances both walked."""
+    without the replay recording, and the plant alone replaying the desired
+    state its motors got (the log, a first-order hold): ``_against``."""
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
     run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
-    replay = replay_joint_references(h, run)
     walk = {"simulated_s": run.simulated, "wall_s": run.wall, "cpu_s": cpu}
-    out = {"plant_time_step_s": options.plant.time_step}
-    for name, timing in (("walk", walk), ("replay", replay)):
-        out[f"{name}_realtime_factor"] = timing["simulated_s"] / timing["wall_s"]
-        out[f"{name}_realtime_factor_cpu"] = timing["simulated_s"] / timing["cpu_s"]
-    out["walk_over_replay"] = (
-        out["walk_realtime_factor"] / out["replay_realtime_factor"]
+    log = run.logs["desired_state"]
+    builder = DiagramBuilder()
+    parts = AddHumanoidPlant(builder, h.options)
+    replay = _replay(
+        builder,
+        parts.plant,
+        parts.robot,
+        PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
+        lambda c: SetHumanoidPosture(parts.plant, c, parts.robot, h.q0, h.X_WPelvis0),
+        run.simulated,
     )
-    out["walk_over_replay_cpu"] = (
-        out["walk_realtime_factor_cpu"] / out["replay_realtime_factor_cpu"]
+    return _against(walk, replay, options.plant.time_step)
+
+
+def planar_walk_against_plant(
+    options: PlanarWalkOptions | None = None, scenario_name: str = PLANAR_SCENARIO
+) -> dict:
+    """planar10's walk of ``scenario_name`` with ``options`` (default: the
+    ``lpm`` planner) without the replay recording, and planar10 alone
+    replaying its planned joint pattern: ``_against``."""
+    options = dataclasses.replace(options or PlanarWalkOptions(), record=False)
+    scenario = load_scenario(scenario_name)
+    h = MakePlanarWalkDiagram(scenario, options)
+    (_, _, simulated, wall, _), _, cpu = _timed(lambda: run_planar_walk(h, scenario))
+    walk = {"simulated_s": simulated, "wall_s": wall, "cpu_s": cpu}
+    builder = DiagramBuilder()
+    _, plant, _, robot = MakePlanar10Plant(
+        options.plant.time_step,
+        builder=builder,
+        discrete_contact_approximation=options.plant.discrete_contact_approximation,
     )
-    out["replay_distance_m"] = replay["distance_m"]
-    out["simulated_s"] = run.simulated
-    return out
+    replay = _replay(
+        builder,
+        plant,
+        robot,
+        h.pattern.JointStateTrajectory(),
+        lambda c: plant.SetPositions(c, h.pattern.motion.q[0]),
+        simulated,
+    )
+    return _against(walk, replay, options.plant.time_step)
 
 
 def _fresh_interpreter(arguments) -> float:

@@ -238,8 +238,10 @@ def _add_bench_command(subcommands):
         "bench",
         help="speed benchmarks (the README's tables)",
         description="Times the pattern generators (offline, exact, online in a "
-        "Simulator, against Drake's ZmpPlanner) and the planar10 walk, one "
-        "line per benchmark as it runs (about 20 s).",
+        "Simulator, against Drake's ZmpPlanner), the humanoid's default walk "
+        "and the planar10 walk against their plants alone (realtime factors of "
+        "the wall and the CPU time), and a humanoid walk's start-up and "
+        "post-run work, one line per benchmark as it runs (about 2 min).",
     )
     bench.add_argument(
         "--quick", action="store_true", help="sizes up to 1e6 samples, not 1e7"

@@ -34,7 +34,7 @@ from zmpwalk.systems.control.stabilizer import StabilizerParams
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.imu_noise import ImuNoiseParams, TypicalMemsImuNoise
-from zmpwalk.systems.sensors.noise import white_noise_density
+from zmpwalk.systems.sensors.noise import sample_offset, white_noise_density
 
 # rad/s, the attitude filter's accelerometer gain. An acceleration a of the
 # chest leaks into the estimate as about (kp / w) a / g: in the 0.1 Hz ankle
@@ -145,7 +145,7 @@ def options_as_run(options: HumanoidLoopOptions, period: float):
             f"plant time_step {step:g} s: the control period {period:g} s must "
             "be a multiple of it"
         )
-    sample = period - 0.5 * step
+    sample = sample_offset(period, step)
     ft = dataclasses.replace(
         options.ft_sensor, seed=options.seed, period=period, offset=sample
     )

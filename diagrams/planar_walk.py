@@ -15,6 +15,7 @@ options (``planar_log``).
 
 import dataclasses
 
+import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
@@ -33,9 +34,12 @@ from zmpwalk.systems.pattern.planar_pattern import (
 )
 from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan, SagittalPlan
 from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
+from zmpwalk.systems.planning.contact_schedule import ContactScheduleTrajectory
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
+from zmpwalk.systems.sensors.noise import sample_offset
 
 CONTROL_PERIOD = 5e-3  # s, the pattern's samples; the log has one row per period.
 FALL_HEIGHT = 0.3  # m, waist below this is a fall.
@@ -90,6 +94,35 @@ class PlanarWalkHandles:
     options: PlanarWalkOptions
 
 
+def _AddPlanSources(builder, plan: SagittalPlan, t, com_height) -> dict:
+    """What the plan's system publishes, for the log, as C++ sources of its
+    samples at the control samples ``t`` (s): ``com_ref`` [x, y, z] (m, z
+    the CoG's height ``com_height``), ``com_v_ref`` and ``com_a_ref`` (its
+    rates, z rates 0), ``zmp_ref`` [x, y] (m), each a first-order hold exact
+    at the samples, and ``schedule`` (the ContactScheduleVector, tabulated
+    at the control period).
+    A sagittal plan has y = 0. Returns those names -> output ports."""
+    sample = plan.sample(t)
+    zeros = np.zeros(len(t))
+    rows = {
+        "com_ref": (sample.com[:, 0], zeros, np.full(len(t), com_height)),
+        "com_v_ref": (sample.com_v[:, 0], zeros, zeros),
+        "com_a_ref": (sample.com_a[:, 0], zeros, zeros),
+        "zmp_ref": (sample.zmp_ref[:, 0], zeros),
+    }
+    trajectories = {
+        name: PiecewisePolynomial.FirstOrderHold(t, np.vstack(values))
+        for name, values in rows.items()
+    }
+    trajectories["schedule"] = ContactScheduleTrajectory(plan.schedule, CONTROL_PERIOD)
+    return {
+        name: builder.AddNamedSystem(
+            name, TrajectorySource(trajectory)
+        ).get_output_port()
+        for name, trajectory in trajectories.items()
+    }
+
+
 def MakePlanarWalkDiagram(
     scenario: Scenario,
     options: PlanarWalkOptions | None = None,
@@ -125,7 +158,7 @@ def MakePlanarWalkDiagram(
         options.pattern,
         scenario.gravity,
     )
-    source = builder.AddNamedSystem("planner", plan.system)
+    plan_ports = _AddPlanSources(builder, plan, pattern.t, scenario.com_height)
     joints = builder.AddNamedSystem(
         "joint_pattern", TrajectorySource(pattern.JointStateTrajectory())
     )
@@ -139,17 +172,18 @@ def MakePlanarWalkDiagram(
             PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.zmp_multibody.T)
         ),
     )
-    _, zmp = AddFootWrenchZmp(builder, plant, robot)
+    # The F/T ZMP is read at the log's period: sampled then, not at 1 kHz.
+    ft = FootWrenchSensorParams(
+        period=CONTROL_PERIOD,
+        offset=sample_offset(CONTROL_PERIOD, options.plant.time_step),
+    )
+    _, zmp = AddFootWrenchZmp(builder, plant, robot, ft)
     truth = AddContactZmp(builder, plant, planar_feet(robot))
 
     ports = {
         "state": plant.get_state_output_port(robot.model_instance),
-        "com_ref": source.get_com_output_port(),
-        "com_v_ref": source.get_com_v_output_port(),
-        "com_a_ref": source.get_com_a_output_port(),
-        "zmp_ref": source.get_zmp_ref_output_port(),
+        **plan_ports,
         "zmp_multibody_planned": zmp_multibody.get_output_port(),
-        "schedule": source.get_contact_schedule_output_port(),
         "zmp_measured": zmp.get_zmp_measured_output_port(),
         "zmp_valid": zmp.get_zmp_valid_output_port(),
         "foot_normal_forces": zmp.get_foot_normal_forces_output_port(),
@@ -197,10 +231,18 @@ def simulate_planar_walk(
     if meshcat is None and options.record:
         meshcat = replay_recorder()
     h = MakePlanarWalkDiagram(scenario, options, meshcat)
+    return planar_walk_result(scenario, h, *run_planar_walk(h, scenario, meshcat))
+
+
+def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
+    """Simulates the walk ``h`` of ``scenario`` from the planned posture of
+    t = 0, at rest, until the plan ends or the robot falls, recording the
+    replay in ``meshcat`` if the options say so. Returns (the logs, name ->
+    VectorLog; the FallDetector; the simulated and wall time, s; the
+    replay's HTML or None)."""
     simulator = Simulator(h.diagram)
     context = simulator.get_mutable_context()
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
-    # Start in the planned posture of t = 0, at rest.
     h.plant.SetPositions(plant_context, h.pattern.motion.q[0])
     simulator.Initialize()
     base = h.robot.floating_joint.position_start()
@@ -209,16 +251,18 @@ def simulate_planar_walk(
         q = h.plant.GetPositions(h.plant.GetMyContextFromRoot(root_context))
         return q[base + 1], q[base + 2]
 
-    detector = FallDetector(trunk_pose, FALL_HEIGHT, FALL_TILT)
+    detector = FallDetector(
+        trunk_pose, FALL_HEIGHT, FALL_TILT, check_period=CONTROL_PERIOD
+    )
     simulator.set_monitor(detector)
     simulated, wall, replay = simulate_recorded(
         simulator,
         h.plan.duration,
         h.visualizer,
         meshcat,
-        options.record,
+        h.options.record,
         scenario.name,
-        options.quiet,
+        h.options.quiet,
     )
     logs = {name: log.FindLog(context) for name, log in h.logs.items()}
-    return planar_walk_result(scenario, h, logs, detector, simulated, wall, replay)
+    return logs, detector, simulated, wall, replay

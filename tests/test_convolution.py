@@ -122,26 +122,31 @@ def test_printed_recursions_are_wrong():
 
 
 def test_recursions_equal_scipy_lfilter_bit_for_bit():
-    """past_term and future_term (a first-order filter over Python floats)
-    give exactly the floats of scipy.signal.lfilter with lfilter_zi's
-    stationary start, the form they replace, on a random 2-axis reference;
-    and future_term with a given end value too."""
+    """The first-order filter of past_term and future_term, as the loop over
+    Python floats that short inputs run, gives exactly the floats of
+    scipy.signal.lfilter with lfilter_zi's stationary start (the filter of
+    long inputs), on a random 2-axis reference: the past filter, the future
+    one, and the future one from a given end value; and so do past_term and
+    future_term."""
     import scipy.signal
 
     c, r, _ = kernel("kim", T, Z, G)
     u = np.cumsum(np.random.default_rng(3).normal(0.0, 1e-2, (500, 2)), axis=0)
-    b, a = [0.0, c * r], [1.0, -r]
-    zi = scipy.signal.lfilter_zi(b, a)[:, None] * u[:1]
-    past = scipy.signal.lfilter(b, a, u, axis=0, zi=zi)[0]
-    np.testing.assert_array_equal(past_term(u, c, r), past)
-    b, rev = [c], u[::-1]
-    zi = scipy.signal.lfilter_zi(b, a)[:, None] * rev[:1]
-    future = scipy.signal.lfilter(b, a, rev, axis=0, zi=zi)[0][::-1]
-    np.testing.assert_array_equal(future_term(u, c, r), future)
+    rev = u[::-1]
     end = np.array([0.3, -0.1])
-    zi = (end - c * u[-1])[None, :]
-    future = scipy.signal.lfilter(b, a, rev, axis=0, zi=zi)[0][::-1]
-    np.testing.assert_array_equal(future_term(u, c, r, end), future)
+    cases = [  # (b, input, the initial state)
+        ([0.0, c * r], u, scipy.signal.lfilter_zi([0.0, c * r], [1.0, -r]) * u[0]),
+        ([c, 0.0], rev, scipy.signal.lfilter_zi([c], [1.0, -r]) * rev[0]),
+        ([c, 0.0], rev, end - c * u[-1]),
+    ]
+    expected = []
+    for (b0, b1), x, zi in cases:
+        y = scipy.signal.lfilter([b0, b1], [1.0, -r], x, axis=0, zi=zi[None, :])[0]
+        np.testing.assert_array_equal(convolution._filter_loop(x, b0, b1, -r, zi), y)
+        expected.append(y)
+    np.testing.assert_array_equal(past_term(u, c, r), expected[0])
+    np.testing.assert_array_equal(future_term(u, c, r), expected[1][::-1])
+    np.testing.assert_array_equal(future_term(u, c, r, end), expected[2][::-1])
 
 
 def test_kim_comparison_reproduced():

@@ -32,6 +32,8 @@ Improvements:
   operator, so the correction adds no ZMP error inside the window.
 """
 
+import sys
+
 import numpy as np
 
 from zmpwalk.systems.pattern.com_pattern import ComPattern
@@ -60,14 +62,30 @@ def kernel(kind: str, dt: float, com_height: float, gravity: float = 9.81):
     raise ValueError(f"kernel must be one of {KERNELS}, got '{kind}'")
 
 
+# Filter steps (samples x axes) up to which the Python loop runs: a walk's
+# pattern (a minute at 5 ms) filters in milliseconds, against the second
+# that importing scipy.signal costs a process.
+_LOOP_STEPS = 50_000
+
+
 def _first_order_filter(u, b0, b1, a1, z0):
     """y[n] = b0 u[n] + z[n-1], z[n] = b1 u[n] - a1 y[n], from z[-1] = z0, per
     column of u (M, k): scipy.signal.lfilter([b0, b1], [1, a1], u, axis=0,
-    zi=z0) in its own operation order (the same floats), as a loop over
-    Python floats, which costs milliseconds here and spares importing
-    scipy.signal (half a second)."""
-    y = np.empty_like(u, dtype=float)
-    for j, column in enumerate(np.asarray(u, dtype=float).T.tolist()):
+    zi=z0). Short inputs, while scipy.signal is not imported, run the same
+    operations in the same order over Python floats (the same floats)."""
+    u = np.asarray(u, dtype=float)
+    if u.size > _LOOP_STEPS or "scipy.signal" in sys.modules:
+        import scipy.signal
+
+        zi = np.asarray(z0, dtype=float)[None, :]
+        return scipy.signal.lfilter([b0, b1], [1.0, a1], u, axis=0, zi=zi)[0]
+    return _filter_loop(u, b0, b1, a1, z0)
+
+
+def _filter_loop(u, b0, b1, a1, z0):
+    """_first_order_filter as a loop over Python floats."""
+    y = np.empty_like(u)
+    for j, column in enumerate(u.T.tolist()):
         z = float(z0[j])
         out = []
         for x in column:

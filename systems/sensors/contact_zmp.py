@@ -144,8 +144,10 @@ class ContactZmp(LeafSystem):
                 sign, robot_body = 1.0, int(info.bodyB_index())
             else:
                 continue  # the robot touching itself: internal
-            fx, fy, fz = sign * info.contact_force()
-            x, y, z = info.contact_point()
+            # Python floats: numpy on 3-vectors costs more than the sums.
+            fx, fy, fz = info.contact_force().tolist()
+            fx, fy, fz = sign * fx, sign * fy, sign * fz
+            x, y, z = info.contact_point().tolist()
             f_z += fz
             N_x += y * fz - (z - z0) * fy
             N_y += (z - z0) * fx - x * fz

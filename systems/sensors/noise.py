@@ -34,6 +34,14 @@ def white_noise_density(std, period):
     return float(std) * math.sqrt(2.0 * period)
 
 
+def sample_offset(period, plant_step):
+    """s, the first sample time of a sensor delivering every ``period`` (s)
+    to a controller ticking at multiples of it: half a plant step (s) before
+    the tick, between two plant steps, so that the sample reads the last
+    step's outputs however the event times round."""
+    return period - 0.5 * plant_step
+
+
 class SampleIndex:
     """The sample a time falls in, for a sensor sampled every ``period`` (s)
     from ``offset`` (s) on: 0 before the offset (the start), k >= 1 from
