@@ -259,7 +259,7 @@ def _walk_tables(results: dict) -> list[str]:
         f"| in all (a fresh process less its simulation) | {g(o['total_s'])} s |",
         f"| imports | {g(o['imports_s'])} s |",
         f"| diagram build (the pattern planned) | {g(o['build_s'])} s |",
-        f"| metrics and figure | {g(o['post_run_s'])} s |",
+        f"| diagram build, metrics and figure | {g(o['build_and_post_run_s'])} s |",
         f"| files (log.csv, walk.png, replay.html, options.yaml, metrics.json) "
         f"| {g(o['files_s'])} s |",
     ]

@@ -174,8 +174,9 @@ def _fresh_interpreter(arguments) -> float:
 def walk_overhead() -> dict:
     """The overhead of a walk (module docstring), in seconds: ``total``
     (a fresh ``zmpwalk walk`` less its simulation), and its parts:
-    ``imports`` (a fresh interpreter), ``build``, ``post_run`` (metrics and
-    figure) and ``files``."""
+    ``imports`` (a fresh interpreter), ``build`` (alone),
+    ``build_and_post_run`` (a walk in this process less its simulation: the
+    build, the metrics and the figure, timed in one call) and ``files``."""
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "walk"
         command = ["-m", "zmpwalk.diagrams.cli", "walk", SCENARIO, "--out", str(out)]
@@ -190,6 +191,6 @@ def walk_overhead() -> dict:
         "total_s": total - simulated,
         "imports_s": imports,
         "build_s": build,
-        "post_run_s": whole - build - result.metrics["wall_time_s"],
+        "build_and_post_run_s": whole - result.metrics["wall_time_s"],
         "files_s": files,
     }
