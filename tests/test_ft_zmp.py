@@ -38,12 +38,9 @@ def _posture(X_WPelvis, p_WFeet):
     )
 
 
-def _simulate(q, X_WPelvis, duration, push=None, zmp_params=None):
-    """Holds posture q from X_WPelvis for `duration` s with an optional constant
-    push [f_x, f_y] (N) on the trunk 0.3 m above the pelvis. Returns the logs
-    (time, zmp_measured, zmp_valid, foot_normal_forces, contact zmp, contact
-    valid),
-    and the last cop_left with the left sensor origin."""
+def _holding(q):
+    """The humanoid at PERIOD in a new builder, its motors holding posture
+    q. Returns (builder, plant, robot)."""
     parts = MakeHumanoidPlant(time_step=PERIOD)
     builder, plant, robot = parts.builder, parts.plant, parts.robot
     hold = builder.AddNamedSystem(
@@ -52,6 +49,16 @@ def _simulate(q, X_WPelvis, duration, push=None, zmp_params=None):
     builder.Connect(
         hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
     )
+    return builder, plant, robot
+
+
+def _simulate(q, X_WPelvis, duration, push=None, zmp_params=None):
+    """Holds posture q from X_WPelvis for `duration` s with an optional constant
+    push [f_x, f_y] (N) on the trunk 0.3 m above the pelvis. Returns the logs
+    (time, zmp_measured, zmp_valid, foot_normal_forces, contact zmp, contact
+    valid),
+    and the last cop_left with the left sensor origin."""
+    builder, plant, robot = _holding(q)
     if push is not None:
         force = ExternallyAppliedSpatialForce()
         force.body_index = robot.trunk.index()
@@ -223,14 +230,7 @@ def test_sampled_at_the_control_period_equals_the_plant_rate_zmp():
     system sampled at every plant step, read there, while the robot put
     down settles (its ZMP moves); between its samples it holds."""
     q, X_WPelvis = half_sitting_posture()
-    parts = MakeHumanoidPlant(time_step=PERIOD)
-    builder, plant, robot = parts.builder, parts.plant, parts.robot
-    hold = builder.AddNamedSystem(
-        "posture", ConstantVectorSource(np.concatenate([q, np.zeros(12)]))
-    )
-    builder.Connect(
-        hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
-    )
+    builder, plant, robot = _holding(q)
     fast = builder.AddSystem(ZmpFromFootWrenches(plant, robot))
     sensor = builder.AddSystem(FootWrenchSensor(robot.ft_sensor_joint_index))
     builder.Connect(
