@@ -9,6 +9,10 @@
 4. The walks (``bench_walks``): the humanoid's default walk and planar10's
    shibuya-table3-lpm walk against their plants alone replaying the same
    joint references, and a humanoid walk's process overhead.
+5. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor
+   with Shibuya's PD + DOB (the default) and with Drake's implicit PD, and
+   with the Meshcat recording of the replay; per wall and per CPU second
+   (the process's, which the other loads on the machine change less).
 """
 
 import time
@@ -160,6 +164,28 @@ def online_tick(preview_samples=320) -> dict:
     }
 
 
+def planar_servos() -> list[dict]:
+    from zmpwalk.diagrams.planar_walk import PlanarWalkOptions, simulate_planar_walk
+
+    scenario = load_scenario("shibuya-table3-lpm")
+    rows = []
+    for servo, record in (("pd-dob", False), ("pd", False), ("pd-dob", True)):
+        options = PlanarWalkOptions(
+            planner="lpm", servo=servo, record=record, quiet=True
+        )
+        m = simulate_planar_walk(scenario, options).metrics
+        rows.append(
+            {
+                "walk": f"{scenario.name}, lpm, servo {servo}, "
+                f"replay {'on' if record else 'off'}",
+                "simulated_s": m["simulated_s"],
+                "realtime_factor": m["realtime_factor"],
+                "cpu_realtime_factor": m["cpu_realtime_factor"],
+            }
+        )
+    return rows
+
+
 def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
     """Runs the benchmarks, one progress line each unless ``quiet``; writes
     bench.json and bench.md into the folder ``out`` (replacing it whole) and
@@ -189,6 +215,10 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
         "walk_overhead": (
             "a humanoid walk's start-up and post-run work",
             lambda: bench_walks.walk_overhead(),
+        ),
+        "planar_servos": (
+            "the planar10 walk: PD + DOB and the implicit PD, replay off and on",
+            planar_servos,
         ),
     }
     values = run_steps(list(steps.values()), quiet=quiet)
@@ -224,7 +254,16 @@ def _tables(results: dict) -> str:
         f"| diagram: source + generator + logger | {g(tick['diagram_us_per_tick'])} |",
         f"| source + logger alone | {g(tick['source_and_logger_us_per_tick'])} |",
         f"| generator (difference) | {g(tick['generator_us_per_tick'])} |",
+        "",
+        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor "
+        "| per CPU second |",
+        "|---|---:|---:|---:|",
     ]
+    for r in results["planar_servos"]:
+        lines.append(
+            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x "
+            f"| {g(r['cpu_realtime_factor'])}x |"
+        )
     lines += _walk_tables(results)
     return "\n".join(lines)
 

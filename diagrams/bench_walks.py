@@ -7,7 +7,8 @@ plant alone, and what a walk costs besides its simulation.
   ``TrajectorySource``, from the same initial posture: for the humanoid's
   default walk (kaynov-ten-steps, stabilizer, sensor noise, the 2 cm trunk
   CoM offset) the references logged every control period (a first-order
-  hold), for planar10's shibuya-table3-lpm walk its planned joint pattern.
+  hold), for planar10's shibuya-table3-lpm walk its planned joint pattern
+  (on Drake's implicit PD).
   The walk's speed over the replay's is what the walk's systems cost;
   measured in the same run, the ratio holds under the machine's load. Both
   are given as realtime factors of the wall time and of the process's CPU
@@ -140,17 +141,22 @@ def planar_walk_against_plant(
     options: PlanarWalkOptions | None = None, scenario_name: str = PLANAR_SCENARIO
 ) -> dict:
     """planar10's walk of ``scenario_name`` with ``options`` (default: the
-    ``lpm`` planner) without the replay recording, and planar10 alone
-    replaying its planned joint pattern: ``_against``."""
+    ``lpm`` planner, the PD + DOB servo) without the replay recording, and
+    planar10 alone, its joints on Drake's implicit PD at Table II's gains
+    whatever the walk's servo, replaying the planned joint pattern:
+    ``_against``."""
     options = dataclasses.replace(options or PlanarWalkOptions(), record=False)
     scenario = load_scenario(scenario_name)
     h = MakePlanarWalkDiagram(scenario, options)
-    (_, _, simulated, wall, _), _, cpu = _timed(lambda: run_planar_walk(h, scenario))
+    (_, _, simulated, (wall, _), _), _, cpu = _timed(
+        lambda: run_planar_walk(h, scenario)
+    )
     walk = {"simulated_s": simulated, "wall_s": wall, "cpu_s": cpu}
     builder = DiagramBuilder()
     _, plant, _, robot = MakePlanar10Plant(
         options.plant.time_step,
         builder=builder,
+        payload=options.payload,
         discrete_contact_approximation=options.plant.discrete_contact_approximation,
     )
     replay = _replay(
