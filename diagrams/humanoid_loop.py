@@ -265,7 +265,8 @@ def humanoid_fall_detector(h: HumanoidDiagram) -> FallDetector:
         return X.translation()[2], float(np.arccos(min(1.0, max(-1.0, z))))
 
     height = h.X_WPelvis0.translation()[2] - FALL_DROP
-    return FallDetector(trunk_pose, height, FALL_TILT)
+    period = h.options.stabilizer_params.period
+    return FallDetector(trunk_pose, height, FALL_TILT, check_period=period)
 
 
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:

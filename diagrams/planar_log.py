@@ -21,8 +21,8 @@ from zmpwalk.diagrams.walk_metrics import (
 from zmpwalk.diagrams.walk_plots import planar_walk_figure
 from zmpwalk.diagrams.walk_result import WalkResult, com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_interval_margin
-from zmpwalk.models.humanoid import SIDES
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE_CORNERS_F
+from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.pattern.walking_pattern import walking_window
 from zmpwalk.systems.planning.contact_schedule import (
     PHASE_NAMES,

@@ -121,6 +121,34 @@ def test_printed_recursions_are_wrong():
     assert np.abs(printed_future - future_term(u, c, r, np.zeros(1))).max() > 1e-4
 
 
+def test_recursions_equal_scipy_lfilter_bit_for_bit():
+    """The first-order filter of past_term and future_term, as the loop over
+    Python floats that short inputs run, gives exactly the floats of
+    scipy.signal.lfilter with lfilter_zi's stationary start (the filter of
+    long inputs), on a random 2-axis reference: the past filter, the future
+    one, and the future one from a given end value; and so do past_term and
+    future_term."""
+    import scipy.signal
+
+    c, r, _ = kernel("kim", T, Z, G)
+    u = np.cumsum(np.random.default_rng(3).normal(0.0, 1e-2, (500, 2)), axis=0)
+    rev = u[::-1]
+    end = np.array([0.3, -0.1])
+    cases = [  # (b, input, the initial state)
+        ([0.0, c * r], u, scipy.signal.lfilter_zi([0.0, c * r], [1.0, -r]) * u[0]),
+        ([c, 0.0], rev, scipy.signal.lfilter_zi([c], [1.0, -r]) * rev[0]),
+        ([c, 0.0], rev, end - c * u[-1]),
+    ]
+    expected = []
+    for (b0, b1), x, zi in cases:
+        y = scipy.signal.lfilter([b0, b1], [1.0, -r], x, axis=0, zi=zi[None, :])[0]
+        np.testing.assert_array_equal(convolution._filter_loop(x, b0, b1, -r, zi), y)
+        expected.append(y)
+    np.testing.assert_array_equal(past_term(u, c, r), expected[0])
+    np.testing.assert_array_equal(future_term(u, c, r), expected[1][::-1])
+    np.testing.assert_array_equal(future_term(u, c, r, end), expected[2][::-1])
+
+
 def test_kim_comparison_reproduced():
     """Kim's Fig. 4 numbers and ordering on kim-three-steps: offline <=
     0.03 mm (paper 0.018), online N = 320 <= 2 mm (paper 1.351)."""

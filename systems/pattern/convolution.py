@@ -32,8 +32,9 @@ Improvements:
   operator, so the correction adds no ZMP error inside the window.
 """
 
+import sys
+
 import numpy as np
-import scipy.signal
 
 from zmpwalk.systems.pattern.com_pattern import ComPattern
 from zmpwalk.systems.pattern.planner_ports import ComSource
@@ -61,24 +62,63 @@ def kernel(kind: str, dt: float, com_height: float, gravity: float = 9.81):
     raise ValueError(f"kernel must be one of {KERNELS}, got '{kind}'")
 
 
+# Filter steps (samples x axes) up to which the Python loop runs: a walk's
+# pattern (a minute at 5 ms) filters in milliseconds, against the second
+# that importing scipy.signal costs a process.
+_LOOP_STEPS = 50_000
+
+
+def _first_order_filter(u, b0, b1, a1, z0):
+    """y[n] = b0 u[n] + z[n-1], z[n] = b1 u[n] - a1 y[n], from z[-1] = z0, per
+    column of u (M, k): scipy.signal.lfilter([b0, b1], [1, a1], u, axis=0,
+    zi=z0). Short inputs, while scipy.signal is not imported, run the same
+    operations in the same order over Python floats (the same floats)."""
+    u = np.asarray(u, dtype=float)
+    if u.size > _LOOP_STEPS or "scipy.signal" in sys.modules:
+        import scipy.signal
+
+        zi = np.asarray(z0, dtype=float)[None, :]
+        return scipy.signal.lfilter([b0, b1], [1.0, a1], u, axis=0, zi=zi)[0]
+    return _filter_loop(u, b0, b1, a1, z0)
+
+
+def _filter_loop(u, b0, b1, a1, z0):
+    """_first_order_filter as a loop over Python floats."""
+    y = np.empty_like(u)
+    for j, column in enumerate(u.T.tolist()):
+        z = float(z0[j])
+        out = []
+        for x in column:
+            y_n = b0 * x + z
+            z = b1 * x - a1 * y_n
+            out.append(y_n)
+        y[:, j] = out
+    return y
+
+
+def _steady_state(b0, b1, a1):
+    """scipy.signal.lfilter_zi([b0, b1], [1, a1]): the z of a unit input held
+    forever (I - A) z = B - A_1 b0, a 1 x 1 solve."""
+    return (b1 - a1 * b0) / (1.0 + a1)
+
+
 def past_term(u: np.ndarray, c: float, r: float) -> np.ndarray:
     """x_past[n] = sum_{k>=1} u[n-k] c r^k by eq. 29, standing still before
     n = 0 (u[n<0] = u[0])."""
-    b, a = [0.0, c * r], [1.0, -r]
-    zi = scipy.signal.lfilter_zi(b, a)[:, None] * u[:1]
-    return scipy.signal.lfilter(b, a, u, axis=0, zi=zi)[0]
+    b0, b1, a1 = 0.0, c * r, -r
+    return _first_order_filter(u, b0, b1, a1, _steady_state(b0, b1, a1) * u[0])
 
 
 def future_term(u: np.ndarray, c: float, r: float, end=None) -> np.ndarray:
     """x_future[n] = sum_{k>=0} u[n+k] c r^k by eq. 31, run backwards from
     x_future[M-1] = ``end`` (default: standing still after the end)."""
-    b, a = [c], [1.0, -r]
+    b0, b1, a1 = c, 0.0, -r
     reverse = u[::-1]
     if end is None:
-        zi = scipy.signal.lfilter_zi(b, a)[:, None] * reverse[:1]
+        z0 = _steady_state(b0, b1, a1) * reverse[0]
     else:
-        zi = (np.asarray(end) - c * u[-1])[None, :]
-    return scipy.signal.lfilter(b, a, reverse, axis=0, zi=zi)[0][::-1]
+        z0 = np.asarray(end) - c * u[-1]
+    return _first_order_filter(reverse, b0, b1, a1, z0)[::-1]
 
 
 def _pattern(t, u, x_future, x_past, c, rate, lambda_squared):
@@ -143,6 +183,8 @@ def convolution_online(
     u = np.asarray(zmp_ref, dtype=float)
     weights = window_weights(kind, preview_samples, dt, com_height, gravity, tail)
     x_past = past_term(u, c, r)
+    import scipy.signal  # only here: it costs half a second to import
+
     padded = np.vstack([u, np.repeat(u[-1:], preview_samples, axis=0)])
     # The window sum is a correlation with the weights, one pass per axis.
     x_future = np.column_stack(
