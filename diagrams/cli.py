@@ -249,6 +249,55 @@ def _add_bench_command(subcommands):
     )
 
 
+def _add_study_command(subcommands):
+    from zmpwalk.diagrams.study_file import builtin_studies
+
+    study = subcommands.add_parser(
+        "study",
+        help="a design study: sweeps, Monte Carlo and margin searches on Dask",
+        description="Runs a study file's job (a walk or a balance test) over "
+        "its parameters (a grid, cases, a random sample) or searches the "
+        "largest value of one parameter the job survives at each point, one "
+        "Dask task per run, and writes one row per run as it goes. Each run "
+        "keeps its results folder (runs/KEY/, with options.yaml to replay "
+        "it); the same command again runs only what is missing. The study "
+        "file format is in docs/studies.md. Built-in studies: "
+        + ", ".join(builtin_studies())
+        + ".",
+    )
+    study.add_argument(
+        "study", metavar="STUDY", help="a study YAML file or a built-in study's name"
+    )
+    study.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="an existing Dask scheduler (tcp://host:8786) whose workers run "
+        "the study; by default a local cluster of process workers",
+    )
+    study.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="workers of the local cluster (one thread each), default the "
+        "number of cores",
+    )
+    add_output(
+        study,
+        commands.study,
+        "study-NAME",
+        "study-com-offset-margin",
+        "table.csv and table.parquet (one row per run: key, status, survived, "
+        "the parameters, seed, zmpwalk_version, run_time_s, every metric), "
+        "margins.csv and margins.parquet (a margin search), survival.png, "
+        "margins.png or distributions.png, runs/KEY/ (each run's metrics.json, "
+        "options.yaml, log.csv, run.json), study.yaml",
+    )
+    study.epilog = study.epilog.split(". The files are written")[0] + (
+        ". Each run's folder is written whole as the run ends; the tables are "
+        "rewritten as runs end."
+    )
+
+
 def make_parser() -> argparse.ArgumentParser:
     from zmpwalk.systems.pattern.generators import DEFAULT_PREVIEW_S, METHODS
 
@@ -276,6 +325,7 @@ def make_parser() -> argparse.ArgumentParser:
     _add_walk_command(subcommands, METHODS)
     _add_balance_command(subcommands)
     _add_bench_command(subcommands)
+    _add_study_command(subcommands)
     return parser
 
 

@@ -4,7 +4,7 @@ flags the subcommands share (the parser is ``cli.py``)."""
 import argparse
 import textwrap
 
-from zmpwalk.diagrams.command_options import com_offset, non_negative
+from zmpwalk.diagrams.command_options import com_offset, non_negative, push
 from zmpwalk.systems.planning.scenario import builtin_scenarios
 
 HELP_WIDTH = 78  # characters of a wrapped list line
@@ -134,6 +134,16 @@ def add_humanoid_flags(parser, defaults, prefix: str, zmp="", attitude=""):
         metavar="KG",
         help=f"{prefix}an unmodelled point mass at the trunk CoM (kg), default "
         f"{defaults.payload:g}",
+    )
+    parser.add_argument(
+        "--push",
+        type=push,
+        action="append",
+        metavar="T,FX,FY[,DURATION]",
+        help=f"{prefix}a horizontal push on the trunk at its CoM: FX, FY N in "
+        "the world frame from T s on, for DURATION s (default 0.1); "
+        "repeatable. metrics.json gives its impulse (push_impulse_Ns) and "
+        "where in the gait it lands (push_phase, push_step, push_gait_phase)",
     )
     parser.add_argument(
         "--sensor-noise",

@@ -33,6 +33,7 @@ HUMANOID_ONLY = (
     "no_attitude_control",
     "com_offset",
     "payload",
+    "push",
     "sensor_noise",
     "seed",
 )
@@ -41,6 +42,7 @@ HUMANOID_ONLY = (
 HUMANOID_MODEL_FLAGS = (
     ("com-offset", lambda o: tuple(o.com_offset)),
     ("payload", lambda o: o.payload),
+    ("push", lambda o: "+".join(push_text(p) for p in o.pushes)),
     ("sensor-noise", lambda o: "on" if o.sensor_noise else "off"),
     ("seed", lambda o: o.seed),
 )
@@ -97,6 +99,32 @@ def com_offset(text: str):
     return dx, dy
 
 
+def push(text: str):
+    """A Push from ``T,FX,FY[,DURATION]`` (s, N, N, s; 0.1 s by default)."""
+    from zmpwalk.systems.disturbance.push import Push
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) not in (3, 4):
+        raise argparse.ArgumentTypeError(
+            f"expected T,FX,FY[,DURATION] in s, N, N, s, got '{text}'"
+        )
+    if not all(abs(v) < float("inf") for v in values) or values[0] < 0.0:
+        raise argparse.ArgumentTypeError(
+            f"a push needs a finite time >= 0 and finite forces: '{text}'"
+        )
+    if len(values) == 4 and not values[3] > 0.0:
+        raise argparse.ArgumentTypeError(f"a push's duration must be > 0: '{text}'")
+    return Push(*values)
+
+
+def push_text(p) -> str:
+    """A Push as the folder name writes it, T,FX,FY,DURATION."""
+    return ",".join(f"{v:g}" for v in (p.time, p.fx, p.fy, p.duration))
+
+
 def _preview_setting(args):
     from zmpwalk.systems.pattern.generators import DEFAULT_PREVIEW_S
 
@@ -127,6 +155,7 @@ def _humanoid_fields(args) -> dict:
         attitude_control=False if args.no_attitude_control else None,
         com_offset=None if args.com_offset is None else list(args.com_offset),
         payload=args.payload,
+        pushes=list(args.push) if args.push else None,
         sensor_noise=None if args.sensor_noise is None else args.sensor_noise == "on",
         seed=args.seed,
     )

@@ -5,6 +5,7 @@ help are in ``cli.py``, what the flags mean for each job's options in
 from pathlib import Path
 
 from zmpwalk.diagrams.command_options import (
+    RESULTS_ROOT,
     balance_options,
     default_folder,
     reject_options_of_the_other_robot,
@@ -86,6 +87,16 @@ def _finish_walk(result, out: Path, meshcat, keys=WALK_SUMMARY) -> int:
         if k in m
     )
     print(summary)
+    if m.get("push_time_s") is not None:
+        where = m["push_phase"] + (
+            f", step {m['push_step']} at {m['push_gait_phase']:.0%} of its cycle"
+            if m.get("push_step") is not None
+            else ""
+        )
+        print(
+            f"push at t = {m['push_time_s']:g} s ({where}): impulse "
+            f"{m['push_impulse_Ns']:.4g} N s"
+        )
     print(f"results written to {out}")
     if meshcat is not None:
         serve_until_enter(meshcat)
@@ -133,4 +144,24 @@ def bench(args) -> int:
     out = _out_dir(args)
     print(run_bench(out, quick=args.quick))
     print(f"results written to {out}")
+    return 0
+
+
+def study(args) -> int:
+    from zmpwalk.diagrams.study_file import load_study
+    from zmpwalk.diagrams.study_run import run_study
+
+    study = load_study(args.study)
+    out = Path(args.out) if args.out else RESULTS_ROOT / f"study-{study.name}"
+    result = run_study(study, out, workers=args.workers, scheduler=args.scheduler)
+    table = result.table
+    counts = table["status"].map(lambda s: s.split(":")[0]).value_counts()
+    print(
+        f"{len(table)} runs ({result.computed} computed now, {result.reused} "
+        "found finished): "
+        + ", ".join(f"{counts.get(s, 0)} {s}" for s in ("ok", "fell", "error"))
+    )
+    if result.margins is not None:
+        print(result.margins.to_string(index=False))
+    print(f"results written to {result.out}")
     return 0

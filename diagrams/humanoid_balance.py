@@ -49,6 +49,7 @@ from zmpwalk.models.humanoid import LEG_JOINT_NAMES
 from zmpwalk.models.humanoid_params import HumanoidParams
 from zmpwalk.models.humanoid_posture import half_sitting_posture
 from zmpwalk.systems.control.stabilizer import StabilizerParams
+from zmpwalk.systems.disturbance.push import AddPushes
 
 CONTROL_PERIOD = 0.005  # s, the stabilizer's and the log's period
 # Kaynov's walking posture (kaynov-ten-steps): CoM height and foot separation.
@@ -213,6 +214,7 @@ def MakeHumanoidBalanceDiagram(
     end = start + options.cycles / options.frequency_hz
     builder = DiagramBuilder()
     parts = AddHumanoidPlant(builder, options)
+    AddPushes(builder, parts.plant, parts.robot.trunk, options.pushes)
     q0, X_WPelvis0 = half_sitting_posture(
         HumanoidParams(), com_height=COM_HEIGHT, foot_separation=FOOT_SEPARATION
     )

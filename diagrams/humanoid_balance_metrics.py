@@ -17,6 +17,7 @@ from zmpwalk.diagrams.humanoid_loop import fell_first
 from zmpwalk.diagrams.humanoid_options import stabilizer_on, standing_time
 from zmpwalk.diagrams.walk_result import WalkResult
 from zmpwalk.systems.control.ankle_zmp_lqr import zmp_step_figures
+from zmpwalk.systems.disturbance.push import push_force_columns, push_metrics
 
 BASELINE_TIME = 0.5  # s before the excitation, the trunk pitch's baseline
 SETTLED_ZMP = 5e-3  # m from the final ZMP x: settled
@@ -76,6 +77,8 @@ def balance_result(h, run) -> WalkResult:
     )
     if options.excite == "zmp-step":
         metrics.update(_step_metrics(t, zmp_x, start, options.amplitude_m))
+    metrics.update(push_metrics(options.pushes))
+    columns.update(push_force_columns(options.pushes, t))
     # Standing has no step frequency: zmp_loop_sensitivity_step is None (the
     # walk reports it at its own).
     running = stabilizer_on(options)["zmp_control"]

@@ -18,6 +18,7 @@ import dataclasses
 from pydrake.multibody.plant import MultibodyPlantConfig
 
 from zmpwalk.systems.control.stabilizer import StabilizerParams
+from zmpwalk.systems.disturbance.push import Push
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.imu_noise import ImuNoiseParams, TypicalMemsImuNoise
@@ -42,6 +43,8 @@ class HumanoidLoopOptions:
         com_offset: [dx, dy] m, shift of the trunk CoM from what the pattern
             and the stabilizer assume (model error).
         payload: kg, point mass at the trunk CoM (model error).
+        pushes: Push list, horizontal forces on the trunk at its CoM
+            (``systems/disturbance/push.py``); none by default.
         sensor_noise: bool; on, the sensors of ``ft_sensor`` and
             ``imu_noise``; off, ideal ones (no noise, no bias) at the same
             periods and ranges (``options_as_run``).
@@ -66,6 +69,7 @@ class HumanoidLoopOptions:
     attitude_control: bool = True
     com_offset: list[float] = dataclasses.field(default_factory=lambda: [0.02, 0.0])
     payload: float = 0.0
+    pushes: list[Push] = dataclasses.field(default_factory=list)
     sensor_noise: bool = True
     seed: int = 0
     record: bool = True

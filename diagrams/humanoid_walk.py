@@ -40,6 +40,11 @@ from zmpwalk.diagrams.replay import replay_recorder
 from zmpwalk.diagrams.walk_result import WalkResult
 from zmpwalk.models.humanoid_params import HumanoidParams
 from zmpwalk.models.humanoid_posture import half_sitting_posture
+from zmpwalk.systems.disturbance.push import (
+    AddPushes,
+    push_force_columns,
+    push_metrics,
+)
 from zmpwalk.systems.kinematics.whole_body_ik import (
     HumanoidCentroidalIk,
     HumanoidPattern,
@@ -205,6 +210,7 @@ def MakeHumanoidWalkDiagram(
     )
     builder = DiagramBuilder()
     parts = AddHumanoidPlant(builder, options)
+    AddPushes(builder, parts.plant, parts.robot.trunk, options.pushes)
     q0, X_WPelvis0 = half_sitting_posture(
         HumanoidParams(), com_height=z_c, foot_separation=scenario.foot_separation
     )
@@ -274,6 +280,8 @@ def simulate_humanoid_walk(
     metrics.update(_options_metrics(scenario, options, h.loop.design))
     metrics["multibody_zmp_rms_error_planned_m"] = h.pattern.rms_error
     metrics["multibody_zmp_rms_error_uncorrected_m"] = h.pattern.uncorrected_rms_error
+    metrics.update(push_metrics(options.pushes, h.schedule))
+    columns.update(push_force_columns(options.pushes, columns["t"]))
     figure = walk_figure(
         columns, h.schedule, scenario.name, fall_time, standing_time(options)
     )

@@ -91,3 +91,48 @@ def run_steps(steps, stream=None, quiet: bool = False):
             stream.write(f"{_duration(time.perf_counter() - start)}\n")
             stream.flush()
     return results
+
+
+class StudyProgress:
+    """The progress bar of a study (tqdm): runs done of the total, with the
+    falls, the errors, the runs running now and an ETA.
+
+    Args:
+        name: the study's name, at the start of the bar.
+        total: the runs expected (a margin search adds its most with
+            ``expect`` and takes back what it did not need).
+        quiet: show nothing.
+    """
+
+    def __init__(self, name: str, total: int, quiet: bool = False):
+        from tqdm.auto import tqdm
+
+        self.fell = self.errors = self.busy = 0
+        self._bar = tqdm(
+            total=total, desc=name, unit="run", disable=quiet, dynamic_ncols=True
+        )
+
+    def expect(self, runs: int) -> None:
+        self._bar.total += runs
+        self._bar.refresh()
+
+    def ran(self, row: dict) -> None:
+        """A run finished (or was found finished) with this table row."""
+        status = row["status"]
+        self.fell += status == "fell"
+        self.errors += status.startswith("error")
+        self._bar.update(1)
+        self._show()
+
+    def running(self, count: int) -> None:
+        if count != self.busy:
+            self.busy = count
+            self._show()
+
+    def _show(self) -> None:
+        self._bar.set_postfix_str(
+            f"fell {self.fell}, errors {self.errors}, running {self.busy}"
+        )
+
+    def close(self) -> None:
+        self._bar.close()

@@ -34,6 +34,7 @@ RESULT_FILES = frozenset(
         "compare.png",
         "bench.json",
         "bench.md",
+        "run.json",
     }
 )
 _SAFE_CHARACTERS = frozenset(
@@ -144,13 +145,18 @@ def write_json(path: Path, data: dict) -> None:
 
 def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
     """One column per entry; numbers with full precision, strings as they are."""
+    write_text(path, csv_text(columns))
+
+
+def csv_text(columns: dict[str, np.ndarray]) -> str:
+    """The text ``write_csv`` writes."""
     names = list(columns)
     rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(names)
     writer.writerows(rows)
-    write_text(path, buffer.getvalue())
+    return buffer.getvalue()
 
 
 def write_table_csv(path: Path, rows: list[dict]) -> None:
