@@ -47,15 +47,12 @@ class Bisection:
         self._ends_known = False
         self.result: Margin | None = None
         self.runs = 0
-
-    @property
-    def max_runs(self) -> int:
-        """The most runs the search can take (the two ends and every round)."""
-        width = self.high - self.low
-        if width <= self.tolerance:
-            return 2
-        rounds = math.ceil(math.log(width / self.tolerance) / math.log(self.probes + 1))
-        return 2 + rounds * self.probes
+        # The most runs the search can take: the two ends and every round.
+        rounds = 0
+        if self.high - self.low > self.tolerance:
+            ratio = math.log((self.high - self.low) / self.tolerance)
+            rounds = math.ceil(ratio / math.log(self.probes + 1) - 1e-9)
+        self.max_runs = 2 + rounds * self.probes
 
     @property
     def done(self) -> bool:
