@@ -6,7 +6,10 @@ printed as markdown tables.
 
 Margins: the largest forward trunk CoM offset and the largest trunk payload
 (with the default 2 cm offset removed) that the 10-step walk survives (no
-fall, every step completed), by bisection, with and without the stabilizer.
+fall, every step completed), with and without the stabilizer: the built-in
+margin-search studies ``com-offset-margin`` and ``payload-margin`` on a local
+Dask cluster of two workers, into results/study-NAME (a second run reuses
+their finished runs).
 """
 
 import argparse
@@ -14,15 +17,24 @@ import dataclasses
 import multiprocessing
 from pathlib import Path
 
+import pandas as pd
 from pydrake.common.yaml import yaml_load_typed
 
+from zmpwalk.diagrams.command_options import RESULTS_ROOT
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions, simulate_balance
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, simulate_humanoid_walk
-from zmpwalk.diagrams.margins import largest_surviving
 from zmpwalk.diagrams.options import options_text
+from zmpwalk.diagrams.study_file import load_study
+from zmpwalk.diagrams.study_margin import Margin
+from zmpwalk.diagrams.study_run import run_study
 from zmpwalk.systems.planning.scenario import load_scenario
 
 SCENARIO = "kaynov-ten-steps"
+# The margins' built-in studies (zmpwalk study NAME runs them alone).
+MARGIN_STUDIES = {
+    "forward trunk CoM offset (m)": "com-offset-margin",
+    "trunk payload (kg), no offset": "payload-margin",
+}
 RUNS_FILE = Path(__file__).with_name("humanoid_walk.yaml")
 
 
@@ -73,9 +85,8 @@ def _texts(options):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--quick", action="store_true", help="fewer bisections")
+    parser.add_argument("--quick", action="store_true", help="wider margin brackets")
     args = parser.parse_args()
-    iterations = 2 if args.quick else 4
     pool = multiprocessing.Pool(2)
     runs = load_runs()
 
@@ -126,31 +137,23 @@ def main():
             f"| {_mm(m.get('zmp_step_undershoot_m'))} |"
         )
 
-    print("\n## Margins (10-step walk survives), by bisection\n")
+    pool.close()
+    print("\n## Margins (10-step walk survives), by margin-search studies\n")
     print("| model error | with stabilizer | without | ratio |")
     print("|---|---|---|---|")
-    for label, make, high in (
-        (
-            "forward trunk CoM offset (m)",
-            lambda stab: lambda v: dict(stabilizer=stab, com_offset=(v, 0.0)),
-            0.12,
-        ),
-        (
-            "trunk payload (kg), no offset",
-            lambda stab: (
-                lambda v: dict(stabilizer=stab, com_offset=(0.0, 0.0), payload=v)
-            ),
-            40.0,
-        ),
-    ):
+    for label, name in MARGIN_STUDIES.items():
+        study = load_study(name)
+        if args.quick:  # two rounds fewer: a bracket 9 times wider
+            study.margin.tolerance *= 9
+        out = RESULTS_ROOT / f"study-{study.name}{'-quick' if args.quick else ''}"
+        margins = run_study(study, out, workers=2).margins.set_index("stabilizer")
         on, off = (
-            largest_surviving(make(stab), 0.0, high, iterations, probes=2, map=pool.map)
-            for stab in (True, False)
+            Margin(None if pd.isna(r["margin"]) else r["margin"], bool(r["bounded"]))
+            for r in (margins.loc[True], margins.loc[False])
         )
         bounded = on.bounded and off.bounded and off.value
         ratio = f"{on.value / off.value:.1f}" if bounded else "-"
         print(f"| {label} | {on} | {off} | {ratio} |")
-    pool.close()
 
 
 if __name__ == "__main__":

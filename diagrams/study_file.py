@@ -20,7 +20,7 @@ import typing
 from pathlib import Path
 
 from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscrete
-from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.diagrams.study_jobs import JOBS, options_class, study_defaults
@@ -207,15 +207,17 @@ def parse_study(text: str, source: str = "<string>", name: str = "study") -> Stu
     except Exception as e:  # Drake's typed loader raises RuntimeError.
         _locate_error(schema, raw, "", source)
         raise StudyError(f"{source}: {_one_line(e)}") from None
-    study.source, study.text = source, text
+    study.source = source
     study.name = study.name or name
     _check(study, source)
     return study
 
 
-def study_text(study: Study) -> str:
-    """The YAML text the study was read from."""
-    return getattr(study, "text", "")
+def study_yaml(study: Study) -> str:
+    """The study as it runs, every field written out (changes made to it
+    after loading included), as a study file that loads back to it."""
+    schema = typed_study_schema(study.job.command, study.job.robot)
+    return yaml_dump_typed(study, schema=schema)
 
 
 @functools.cache

@@ -22,7 +22,7 @@ import sys
 import time
 from pathlib import Path
 
-from zmpwalk.diagrams.study_file import Study, StudyError, study_text
+from zmpwalk.diagrams.study_file import Study, StudyError, study_yaml
 from zmpwalk.diagrams.study_jobs import RunOutcome, run_task
 from zmpwalk.diagrams.study_margin import Bisection
 from zmpwalk.diagrams.study_points import StudyPoints
@@ -31,12 +31,13 @@ from zmpwalk.diagrams.study_table import (
     RUNS,
     finished_row,
     make_row,
+    replace_whole,
     table_frame,
     write_run,
     write_table,
 )
 
-STUDY_COPY = "study.yaml"  # the study file as run, which marks a study folder
+STUDY_COPY = "study.yaml"  # the study as run (study_yaml); marks a study folder
 TABLE_INTERVAL = 2.0  # s between rewrites of the table while runs finish
 CONNECT_TIMEOUT = 5.0  # s to reach a scheduler
 STUDY_FILES = frozenset({STUDY_COPY, RUNS, "table.csv", "table.parquet"}) | {
@@ -280,7 +281,7 @@ def run_study(
     if own_client:
         client, cluster = connect(scheduler, workers, quiet)
     out.mkdir(parents=True, exist_ok=True)
-    (out / STUDY_COPY).write_text(study_text(study))
+    replace_whole(out / STUDY_COPY, lambda p: p.write_text(study_yaml(study)))
     total = 0 if study.margin else len(points.points)
     progress = StudyProgress(study.name, total, quiet)
     driver = _Driver(study, points, out, client, progress)

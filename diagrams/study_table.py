@@ -90,7 +90,9 @@ def finished_row(out: Path, key: str) -> dict | None:
         return None
 
 
-def _replace(path: Path, write) -> None:
+def replace_whole(path: Path, write) -> None:
+    """Writes ``path`` through ``write(temporary)`` and a rename, so a reader
+    sees the old file or the new one, never a part."""
     temporary = path.with_name(f".{path.name}.partial")
     write(temporary)
     os.replace(temporary, path)
@@ -110,7 +112,7 @@ def write_table(out: Path, rows: list[dict], name: str = "table") -> None:
 
     frame = table_frame(rows)
     out = Path(out)
-    _replace(out / f"{name}.csv", lambda p: frame.to_csv(p, index=False))
+    replace_whole(out / f"{name}.csv", lambda p: frame.to_csv(p, index=False))
     for column in frame.columns:  # mixed types (a parameter's values) as text
         if frame[column].dtype == object:
             try:
@@ -119,4 +121,4 @@ def write_table(out: Path, rows: list[dict], name: str = "table") -> None:
                 frame[column] = frame[column].map(
                     lambda v: None if v is None else str(v)
                 )
-    _replace(out / f"{name}.parquet", lambda p: frame.to_parquet(p, index=False))
+    replace_whole(out / f"{name}.parquet", lambda p: frame.to_parquet(p, index=False))

@@ -190,6 +190,9 @@ def test_walk_without_stabilizer_falls_with_exit_3(tmp_path):
         (["balance"], "required: --excite"),
         (["balance", "--excite", "zmp-step", "--com-offset", "2,0"], "< 1 m"),
         (["balance", "--excite", "zmp-step", "--payload", "x"], "not a number"),
+        (["balance", "--excite", "zmp-step", "--push", "1,2"], "T,FX,FY[,DURATION]"),
+        (["walk", "--push", "6,10,0,0"], "a push's duration must be > 0"),
+        (["walk", "--push", "-1,10,0"], "a finite time >= 0"),
     ],
 )
 def test_walk_and_balance_bad_input(args, needle, tmp_path):
@@ -491,3 +494,48 @@ def test_balance_zmp_step_writes_the_reference_and_measured_zmp(tmp_path):
     assert metrics["zmp_step_undershoot_m"] > 0.0
     ran = load_options(out / "options.yaml", BalanceOptions())
     assert ran.excite == "zmp-step" and ran.zmp_control and not ran.attitude_control
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        (
+            "parameters: {grid: {payloadd: [1]}}",
+            "field 'parameters.grid.payloadd': 'payloadd': unknown parameter",
+        ),
+        (
+            "parameters: {grid: {payload: !Range {start: 0, stop: 1, num: 0}}}",
+            "field 'parameters.grid.payload': empty range (num = 0)",
+        ),
+        (
+            "parameters: {random: {count: -3}}",
+            "field 'parameters.random.count': must not be negative, got -3",
+        ),
+    ],
+)
+def test_bad_study_file_is_one_line_exit_2(text, needle, tmp_path, capsys):
+    """An unknown parameter, an empty range, a negative count: exit 2 and
+    one line naming the file and the field; no study folder."""
+    study = tmp_path / "bad.yaml"
+    study.write_text(text)
+    assert main(["study", str(study), "--out", str(tmp_path / "x")]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines == [f"error: {study}: {needle}"]
+    assert not (tmp_path / "x").exists()
+
+
+def test_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):
+    """Nothing listening at --scheduler: exit 2 and one line naming it, after
+    the connection timeout; no study folder."""
+    import socket
+
+    with socket.socket() as s:  # a port nothing listens on
+        s.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{s.getsockname()[1]}"
+    out = tmp_path / "x"
+    assert (
+        main(["study", "walk-scaling", "--scheduler", address, "--out", str(out)]) == 2
+    )
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith(f"error: --scheduler {address}: cannot reach the scheduler")
+    assert not out.exists()

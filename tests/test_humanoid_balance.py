@@ -205,3 +205,34 @@ def test_zmp_step_moves_the_measured_zmp_to_the_reference():
     design = DesignDecoupledStabilizer(params, HumanoidParams(), COM_HEIGHT)
     for name, value in ZmpLoopFigures(design.zmp_loop).items():
         assert m[name] == value, name
+
+
+@pytest.mark.parametrize("fy, falls", [(50.0, False), (400.0, True)])
+def test_a_push_on_the_trunk(fy, falls):
+    """A lateral push on the trunk held 0.1 s while standing with the
+    stabilizer: 5 N s (a capture point shift dv / omega of about 2.5 cm for
+    the 58 kg robot at 0.81 m) is survived, 40 N s (about 20 cm, beyond the
+    feet) topples it. The log's push force integrates to the impulse (to one
+    5 ms sample of the force) and the metrics report it, while standing."""
+    from zmpwalk.systems.disturbance.push import Push
+
+    options = BalanceOptions(
+        excite="zmp-step",
+        amplitude_m=0.01,
+        cycles=0.5,
+        frequency_hz=1.0,
+        settle_time=0.5,
+        level_time=0.2,
+        ramp_time=0.1,
+        record=False,
+        pushes=[Push(time=4.5, fx=0.0, fy=fy, duration=0.1)],
+    )
+    result = simulate_balance(options)
+    m, c = result.metrics, result.columns
+    assert m["fell"] is falls
+    assert m["push_impulse_Ns"] == pytest.approx(fy * 0.1, abs=1e-12)
+    assert (m["push_phase"], m["push_step"]) == ("stand", None)
+    dt = np.diff(c["t"])[0]
+    impulse = np.sum(c["push_force_y"]) * dt
+    assert impulse == pytest.approx(fy * 0.1, abs=fy * dt)
+    assert np.all(np.asarray(c["push_force_x"]) == 0.0)

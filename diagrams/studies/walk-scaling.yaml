@@ -1,4 +1,4 @@
-# Sixteen ten-step walks, one per sensor noise seed: the scaling benchmark
+# Sixteen four-step walks, one per sensor noise seed: the scaling benchmark
 # of benchmarks/study_scaling.py (one worker against two).
 job:
   command: walk
@@ -6,3 +6,4 @@ job:
 parameters:
   grid:
     seed: !Range {start: 0, stop: 15, step: 1}
+    scenario.steps: [4]
