@@ -259,11 +259,10 @@ def _add_study_command(subcommands):
         "its parameters (a grid, cases, a random sample) or searches the "
         "largest value of one parameter the job survives at each point, one "
         "Dask task per run, and writes one row per run as it goes. Each run "
-        "keeps its results folder (runs/KEY/, with options.yaml to replay "
-        "it); the same command again runs only what is missing. The study "
-        "file format is in docs/studies.md. Built-in studies: "
-        + ", ".join(builtin_studies())
-        + ".",
+        "keeps its results folder (runs/KEY/, with options.yaml and a walk's "
+        "scenario.yaml to replay it); the same command again runs only what "
+        "is missing. The study file format is in docs/studies.md. Built-in "
+        "studies: " + ", ".join(builtin_studies()) + ".",
     )
     study.add_argument(
         "study", metavar="STUDY", help="a study YAML file or a built-in study's name"
@@ -290,11 +289,14 @@ def _add_study_command(subcommands):
         "the parameters, seed, zmpwalk_version, run_time_s, every metric), "
         "margins.csv and margins.parquet (a margin search), survival.png, "
         "margins.png or distributions.png, runs/KEY/ (each run's metrics.json, "
-        "options.yaml, log.csv, run.json), study.yaml",
+        "options.yaml, scenario.yaml, log.csv, run.json), study.yaml",
     )
-    study.epilog = study.epilog.split(". The files are written")[0] + (
-        ". Each run's folder is written whole as the run ends; the tables are "
-        "rewritten as runs end."
+    # A study's folder is named by the study alone (no OPTIONS), and it is
+    # resumed rather than replaced.
+    study.epilog = study.epilog.split(". OPTIONS names")[0] + (
+        "; --out DIR writes elsewhere. Each run's folder is written whole as "
+        "the run ends; the tables are rewritten whole as runs end. The same "
+        "command into the same folder runs only the runs not finished there."
     )
 
 

@@ -35,6 +35,7 @@ RESULT_FILES = frozenset(
         "bench.json",
         "bench.md",
         "run.json",
+        "scenario.yaml",
     }
 )
 _SAFE_CHARACTERS = frozenset(

@@ -24,6 +24,7 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.diagrams.study_jobs import JOBS, options_class, study_defaults
+from zmpwalk.systems.planning.scenario import resolve_builtin_path
 
 STUDY_DIR = Path(__file__).resolve().parent / "studies"
 Scalar = float | int | bool | str
@@ -161,12 +162,7 @@ def builtin_studies() -> list[str]:
 
 def resolve_study_path(path) -> Path:
     """``path``, or the built-in study of that bare name."""
-    path = Path(path)
-    if not path.exists() and path.suffix == "" and path.parent == Path("."):
-        builtin = STUDY_DIR / f"{path.name}.yaml"
-        if builtin.exists():
-            return builtin
-    return path
+    return resolve_builtin_path(path, STUDY_DIR)
 
 
 def load_study(path) -> Study:

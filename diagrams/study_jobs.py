@@ -20,6 +20,7 @@ import os
 import socket
 import time
 
+SCENARIO_FILE = "scenario.yaml"  # a run's scenario, its parameters set
 JOBS = {
     # (command, robot): (module, options class, simulate function)
     ("walk", "humanoid"): (
@@ -139,6 +140,8 @@ def _files(spec: RunSpec, result) -> dict:
     files = {"metrics.json": json.dumps(result.metrics, indent=2) + "\n"}
     if result.options is not None:
         files[OPTIONS_FILE] = options_text(result.options)
+    if spec.scenario_text is not None:  # to replay: walk scenario.yaml --options
+        files[SCENARIO_FILE] = spec.scenario_text
     if spec.log:
         files["log.csv"] = csv_text(result.columns)
     if spec.figures:

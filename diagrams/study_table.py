@@ -1,7 +1,8 @@
 """A study's table: one row per run, written as it goes.
 
 Each run's results folder ``runs/KEY/`` holds its metrics.json, options.yaml
-(``zmpwalk walk --options`` replays it), log.csv and ``run.json``, the row;
+and a walk's scenario.yaml (``zmpwalk walk scenario.yaml --options
+options.yaml`` replays it), log.csv and ``run.json``, the row;
 it is written whole (``results.staged_folder``) when the run's outcome
 arrives, so a folder with a run.json is a finished run, which a resumed
 study does not run again. ``table.csv`` and ``table.parquet`` are rewritten

@@ -216,17 +216,11 @@ def test_a_push_on_the_trunk(fy, falls):
     5 ms sample of the force) and the metrics report it, while standing."""
     from zmpwalk.systems.disturbance.push import Push
 
-    options = BalanceOptions(
-        excite="zmp-step",
-        amplitude_m=0.01,
-        cycles=0.5,
-        frequency_hz=1.0,
-        settle_time=0.5,
-        level_time=0.2,
-        ramp_time=0.1,
-        record=False,
-        pushes=[Push(time=4.5, fx=0.0, fy=fy, duration=0.1)],
-    )
+    # A short ZMP step (0.5 s of it) after the start-up, then 0.5 s standing.
+    step = dict(excite="zmp-step", amplitude_m=0.01, cycles=0.5, frequency_hz=1.0)
+    times = dict(settle_time=0.5, level_time=0.2, ramp_time=0.1)
+    push = Push(time=4.5, fx=0.0, fy=fy, duration=0.1)
+    options = BalanceOptions(**step, **times, record=False, pushes=[push])
     result = simulate_balance(options)
     m, c = result.metrics, result.columns
     assert m["fell"] is falls

@@ -52,6 +52,7 @@ def test_a_fall_is_an_outcome():
     assert not survived(outcome.status, m)
     assert json.loads(outcome.files["metrics.json"]) == json.loads(json.dumps(m))
     assert "options.yaml" in outcome.files and "log.csv" in outcome.files
+    assert outcome.files["scenario.yaml"] == spec.scenario_text
 
 
 def test_an_exception_is_an_error_outcome():

@@ -31,6 +31,7 @@ from zmpwalk.systems.planning.scenario import (
     parse_scenario,
     require_feet_apart,
     require_sagittal,
+    resolve_builtin_path,
     resolve_scenario_path,
     scenario_variant,
 )
@@ -78,6 +79,7 @@ __all__ = [
     "parse_scenario",
     "require_feet_apart",
     "require_sagittal",
+    "resolve_builtin_path",
     "resolve_scenario_path",
     "scenario_variant",
     "swing_foot_position",

@@ -107,13 +107,19 @@ def load_scenario(path: str | Path) -> Scenario:
     return parse_scenario(text, source=str(path))
 
 
-def resolve_scenario_path(path: str | Path) -> Path:
+def resolve_builtin_path(path: str | Path, folder: Path) -> Path:
+    """``path``, or, when it is a bare name that is not a file here, the
+    built-in ``folder/NAME.yaml`` if there is one."""
     path = Path(path)
     if not path.exists() and path.suffix == "" and path.parent == Path("."):
-        builtin = SCENARIO_DIR / f"{path.name}.yaml"
+        builtin = folder / f"{path.name}.yaml"
         if builtin.exists():
             return builtin
     return path
+
+
+def resolve_scenario_path(path: str | Path) -> Path:
+    return resolve_builtin_path(path, SCENARIO_DIR)
 
 
 def scenario_variant(path: str | Path, **fields) -> Scenario:
