@@ -117,3 +117,24 @@ def test_run_with_progress_ends_its_line_and_stops_at_termination(capsys):
     simulated, _ = run_with_progress(simulator, 2.0, "test", quiet=True)
     assert simulated < 2.0
     assert capsys.readouterr().out == ""
+
+
+def test_study_progress_counts_runs_falls_errors_and_running(capsys):
+    """The study's bar: the total grows with a margin search's most runs and
+    shrinks by what it did not need; three finished runs (ok, fell, error)
+    are 3 done, 1 fell, 1 error; the running count shows on the bar (in
+    stderr), and quiet shows nothing."""
+    bar = progress.StudyProgress("s", 3)
+    bar.expect(4)
+    bar.expect(-2)
+    for status in ("ok", "fell", "error: RuntimeError: x"):
+        bar.ran({"status": status})
+    bar.running(2)
+    assert (bar._bar.n, bar._bar.total, bar.fell, bar.errors) == (3, 5, 1, 1)
+    bar.close()
+    err = capsys.readouterr().err
+    assert "3/5" in err and "fell 1, errors 1, running 2" in err
+    quiet = progress.StudyProgress("s", 1, quiet=True)
+    quiet.ran({"status": "ok"})
+    quiet.close()
+    assert capsys.readouterr().err == ""
