@@ -45,10 +45,14 @@ def survival_map(table, x: str, y: str, title: str = ""):
 
 def margin_curves(margins, x: str, title: str = "", scale: float = 1.0, unit=""):
     """``margin`` (times ``scale``) against ``x``, a curve per value of the
-    other columns of ``margins`` (study_run's margins table)."""
+    other columns of ``margins`` (study_run's margins table) that vary."""
     import matplotlib.pyplot as plt
 
-    others = [c for c in margins.columns if c not in (x, *MARGIN_COLUMNS)]
+    others = [  # the columns that vary, a curve per value
+        c
+        for c in margins.columns
+        if c not in (x, *MARGIN_COLUMNS) and margins[c].nunique(dropna=False) > 1
+    ]
     figure, ax = plt.subplots(figsize=(7, 4))
     groups = margins.groupby(others, sort=False) if others else [((), margins)]
     for name, group in groups:

@@ -35,13 +35,14 @@ def test_survival_map_is_the_fraction_surviving_per_cell():
 
 
 def test_margin_curves_one_per_other_value():
-    """A curve per value of the other column, its points the margins times
-    the scale; an open end is marked at the search's high end, a missing
-    margin drawn at 0 with a cross."""
+    """A curve per value of the other column that varies, its points the
+    margins times the scale; an open end is marked at the search's high end,
+    a missing margin drawn at 0 with a cross."""
     margins = pd.DataFrame(
         {
             "t": [1.0, 2.0, 1.0, 2.0],
             "stabilizer": [True, True, False, False],
+            "steps": [4, 4, 4, 4],  # the same for all: no curve of its own
             "parameter": ["f"] * 4,
             "margin": [100.0, 400.0, 20.0, None],
             "bounded": [True, False, True, True],
