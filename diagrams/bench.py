@@ -6,8 +6,10 @@
    same reference.
 3. The online ConvolutionGenerator inside a Simulator: microseconds per tick,
    net of the reference source and logger it runs with.
-4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor,
-   with and without the Meshcat recording of the replay.
+4. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor
+   with Shibuya's PD + DOB (the default) and with Drake's implicit PD, and
+   with the Meshcat recording of the replay; per wall and per CPU second
+   (the process's, which the other loads on the machine change less).
 """
 
 import time
@@ -159,14 +161,18 @@ def planar_walk() -> list[dict]:
 
     scenario = load_scenario("shibuya-table3-lpm")
     rows = []
-    for record in (False, True):
-        options = PlanarWalkOptions(planner="lpm", record=record, quiet=True)
+    for servo, record in (("pd-dob", False), ("pd", False), ("pd-dob", True)):
+        options = PlanarWalkOptions(
+            planner="lpm", servo=servo, record=record, quiet=True
+        )
         m = simulate_planar_walk(scenario, options).metrics
         rows.append(
             {
-                "walk": f"{scenario.name}, lpm, replay {'on' if record else 'off'}",
+                "walk": f"{scenario.name}, lpm, servo {servo}, "
+                f"replay {'on' if record else 'off'}",
                 "simulated_s": m["simulated_s"],
                 "realtime_factor": m["realtime_factor"],
+                "cpu_realtime_factor": m["cpu_realtime_factor"],
             }
         )
     return rows
@@ -188,7 +194,10 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
         ),
         "long_walk": ("a 2000-step walk, against ZmpPlanner.Plan", long_walk),
         "online_tick": ("the online ConvolutionGenerator per tick", online_tick),
-        "planar_walk": ("the planar10 walk, replay off and on", planar_walk),
+        "planar_walk": (
+            "the planar10 walk: PD + DOB and the implicit PD, replay off and on",
+            planar_walk,
+        ),
     }
     values = run_steps(list(steps.values()), quiet=quiet)
     results = dict(zip(steps, values))
@@ -224,11 +233,13 @@ def _tables(results: dict) -> str:
         f"| source + logger alone | {g(tick['source_and_logger_us_per_tick'])} |",
         f"| generator (difference) | {g(tick['generator_us_per_tick'])} |",
         "",
-        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor |",
-        "|---|---:|---:|",
+        "| planar10 walk (1 ms plant, 5 ms control) | simulated | realtime factor "
+        "| per CPU second |",
+        "|---|---:|---:|---:|",
     ]
     for r in results["planar_walk"]:
         lines.append(
-            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x |"
+            f"| {r['walk']} | {g(r['simulated_s'])} s | {g(r['realtime_factor'])}x "
+            f"| {g(r['cpu_realtime_factor'])}x |"
         )
     return "\n".join(lines)

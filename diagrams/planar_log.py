@@ -11,6 +11,7 @@ standing parts (``walk_metrics``).
 
 import numpy as np
 
+from zmpwalk.diagrams.planar_disturbance import stance_knee_error
 from zmpwalk.diagrams.walk_metrics import (
     accel_jumps,
     feet_distance,
@@ -65,10 +66,25 @@ def _rms(values) -> float | None:
     return float(np.sqrt(np.mean(values**2))) if values.size else None
 
 
-def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
+def joint_errors(h, t, state) -> np.ndarray:
+    """(len(t), 6) rad, each leg joint's angle less the planned motion's (the
+    IK's, without the implicit PD's sag offset), linear between samples."""
+    legs = [joint.position_start() for joint in h.robot.leg_joints]
+    planned = h.pattern.motion.q[:, legs]
+    return np.column_stack(
+        [
+            state[:, i] - np.interp(t, h.pattern.t, planned[:, j])
+            for j, i in enumerate(legs)
+        ]
+    )
+
+
+def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
     (PlanarWalkHandles): ``logs`` name -> VectorLog, the fall detector, the
-    simulated and wall time (s) and the replay's HTML or None."""
+    simulated time (s), ``times`` (wall, CPU) seconds the simulation took
+    (the CPU time of this process, which other loads on the machine change
+    less) and the replay's HTML or None."""
     t = logs["state"].sample_times()
     state = logs["state"].data().T
     plant, robot = h.plant, h.robot
@@ -86,6 +102,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
     margin = np.where(
         valid, support_interval_margin(zmp, support[:, 0], support[:, 1]), np.nan
     )
+    errors = joint_errors(h, t, state)
     columns = {
         "t": t,
         "com_x": com[:, 0],
@@ -112,6 +129,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
             f"torque_{name}": torque
             for name, torque in zip(JOINT_NAMES, logs["joint_torque"].data())
         },
+        **{f"joint_error_{name}": error for name, error in zip(JOINT_NAMES, errors.T)},
         "phase": [PHASE_NAMES[c] for c in phase_codes],
     }
     fell = detector.fall_time is not None
@@ -128,6 +146,19 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         "scenario": scenario.name,
         "robot": "planar10",
         "planner": planner,
+        "servo": h.options.servo,
+        "nominal_inertia": None
+        if h.options.servo == "pd"
+        else h.options.nominal_inertia,
+        "nominal_inertia_kgm2": None
+        if h.nominal_inertia is None
+        else [float(J) for J in h.nominal_inertia],
+        "payload_kg": float(h.options.payload),
+        "knee_disturbance_nm": float(h.options.knee_disturbance.torque),
+        "knee_disturbance_start_s": h.knee_window.start,
+        "stance_knee": h.knee_window.joint,
+        "stance_knee_window_s": [h.knee_window.low, h.knee_window.high],
+        "stance_knee_error_rad": stance_knee_error(t, errors, h.knee_window),
         "fell": fell,
         "fall_time": detector.fall_time,
         "steps_planned": len(singles),
@@ -147,8 +178,11 @@ def planar_walk_result(scenario, h, logs, detector, simulated, wall, replay):
         "multibody_zmp_rms_error_uncorrected_m": h.pattern.uncorrected_rms_error,
         "final_com_speed_mps": float(abs(com_v[-1, 0])),
         "peak_joint_torque_nm": float(np.abs(logs["joint_torque"].data()).max()),
+        "rms_joint_error_rad": _rms(errors),
+        "max_joint_error_rad": float(np.abs(errors).max()) if errors.size else None,
         "simulated_s": simulated,
-        "realtime_factor": simulated / wall,
+        "realtime_factor": simulated / times[0],
+        "cpu_realtime_factor": simulated / times[1],
     }
     figures = {
         "walk.png": planar_walk_figure(
