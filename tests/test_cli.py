@@ -192,7 +192,7 @@ def test_walk_without_stabilizer_falls_with_exit_3(tmp_path):
         (["balance", "--excite", "zmp-step", "--payload", "x"], "not a number"),
         (["balance", "--excite", "zmp-step", "--push", "1,2"], "T,FX,FY[,DURATION]"),
         (["walk", "--push", "6,10,0,0"], "a push's duration must be > 0"),
-        (["walk", "--push", "-1,10,0"], "a finite time >= 0"),
+        (["walk", "--push=-1,10,0"], "a finite time >= 0"),
     ],
 )
 def test_walk_and_balance_bad_input(args, needle, tmp_path):
