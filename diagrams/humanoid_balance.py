@@ -48,6 +48,7 @@ from zmpwalk.diagrams.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES, load_robot_file
 from zmpwalk.systems.control.stabilizer import StabilizerParams
+from zmpwalk.systems.disturbance.push import AddPushes
 
 CONTROL_PERIOD = 0.005  # s, the stabilizer's and the log's period
 # m, the feet's separation in Kaynov's walking posture (kaynov-ten-steps);
@@ -236,6 +237,7 @@ def MakeHumanoidBalanceDiagram(
     end = start + options.cycles / options.frequency_hz
     builder = DiagramBuilder()
     parts = AddHumanoidPlant(builder, options)
+    AddPushes(builder, parts.plant, parts.robot.trunk, options.pushes)
     q0, X_WPelvis0 = figures.q_legs, figures.X_WPelvis
     posture = builder.AddNamedSystem(
         "posture", ConstantVectorSource(np.concatenate([q0, np.zeros(len(q0))]))
