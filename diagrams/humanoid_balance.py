@@ -195,11 +195,12 @@ def balance_excitation(options: BalanceOptions, period: float, signs=None):
     rate = np.gradient(angle, times)
     n_joints = N_JOINT_STATE // 2
     if joint is not None:
+        j = LEG_ROLES.index(joint)
         for k, side in enumerate(SIDES):
-            j = LEG_ROLES.index(joint)
             sign = 1.0 if signs is None else float(signs[side][j])
-            values[6 * k + j] = sign * angle
-            values[n_joints + 6 * k + j] = sign * rate
+            row = len(LEG_ROLES) * k + j
+            values[row] = sign * angle
+            values[n_joints + row] = sign * rate
     return PiecewisePolynomial.FirstOrderHold(times, values), angle, times
 
 

@@ -12,10 +12,10 @@ feet, and the hip attitude loop (Kaynov Sec. IV-B and IV-C, eq. 18).
   chains, so the body leans by the ankle angle both feet turn through:
   ``full`` gives the single-support lean the loop was designed for (the
   two bushings in parallel only stiffen it), while ``proportional`` halves
-  the loop gain there. Standing on a 3 cm forward ZMP step, ``full``
-  settles in 0.8 s to 0.3 mm; ``proportional`` was still 12 mm short after
-  4 s. The planned share, not the measured one: a share of the measured
-  forces multiplies the command by a signal that the command itself moves,
+  the loop gain there. Standing on a 3 cm forward ZMP step with the walk's
+  design, ``full`` settled in 0.8 s to 0.3 mm; ``proportional`` was still
+  12 mm short after 4 s. The planned share, not the measured one: a share
+  of the measured forces multiplies the command by a signal that the command itself moves,
   and on the same step that product rang as a 100 Hz limit cycle (the ankle
   command alternating by 9 mrad every 5 ms, the foot forces between 80 and
   800 N) that the linear loop does not have. The

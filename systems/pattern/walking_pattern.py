@@ -227,7 +227,8 @@ def PlanWalkingPattern(
     # k_d d(tau / k_p)/dt to the motor torque, a lead of k_d / k_p = 10 ms
     # on the feed-forward. Measured on kaynov-ten-steps, walking RMS ZMP
     # error: 4.7 mm open loop (nominal, no noise) and 1.40 cm with the
-    # stabilizer, against 5.2 mm and 1.60 cm with the bushings' rate alone.
+    # stabilizer (then with proportional foot shares), against 5.2 mm and
+    # 1.60 cm with the bushings' rate alone.
     v = np.gradient(q, dt, axis=0)
     context = ik.plant.CreateDefaultContext()
     p_WImu = np.empty((len(t), 3))
