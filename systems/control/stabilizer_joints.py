@@ -15,10 +15,10 @@ feet, and the hip attitude loop (Kaynov Sec. IV-B and IV-C, eq. 18).
   the loop gain there. Standing on a 3 cm forward ZMP step with the walk's
   design, ``full`` settled in 0.8 s to 0.3 mm; ``proportional`` was still
   12 mm short after 4 s. The planned share, not the measured one: a share
-  of the measured forces multiplies the command by a signal that the command itself moves,
-  and on the same step that product rang as a 100 Hz limit cycle (the ankle
-  command alternating by 9 mrad every 5 ms, the foot forces between 80 and
-  800 N) that the linear loop does not have. The
+  of the measured forces multiplies the command by a signal that the
+  command itself moves, and on the same step that product rang as a 100 Hz
+  limit cycle (the ankle command alternating by 9 mrad every 5 ms, the foot
+  forces between 80 and 800 N) that the linear loop does not have. The
   command saturates at +-ankle_limit.
 - **Hips.** Eq. 18 reads delta theta_H = K_p e. With stiff position-
   controlled hips the trunk follows a hip correction at once, so the literal
