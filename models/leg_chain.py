@@ -4,13 +4,15 @@ kinematics, vectorised over many poses.
 ``LegChain`` reads the chain from the finalized plant once: from the floating
 base (the pelvis) down to the sole frame, the fixed transforms between the
 joints (welds included) and each joint's axis. Forward kinematics is then a
-product of 4x4 matrices, fixed transforms and Rodrigues rotations about the
-axes, for all samples at once; the inverse kinematics is a damped Newton
-iteration on all samples together, with one (N, 6, 6) batched solve per
-iteration and no Python loop over samples. Joint order along the chain, axis
-directions and offsets are whatever the model has; results are in
-``LEG_ROLES`` order.
+product of the fixed transforms and Rodrigues rotations about the axes, for
+all samples at once (``poses``, also the links' frames); the inverse
+kinematics is a damped Newton iteration on all samples together, with one
+(N, 6, 6) batched solve per iteration and no Python loop over samples.
+Joint order along the chain, axis directions and offsets are whatever the
+model has; results are in ``LEG_ROLES`` order.
 """
+
+import dataclasses
 
 import numpy as np
 
@@ -31,17 +33,36 @@ def _homogeneous(X):
     return np.asarray(X.GetAsMatrix4(), dtype=float)
 
 
-def _rotations(axis, angles):
-    """(N, 4, 4) rotations by ``angles`` (N,) about the unit ``axis``
-    (Rodrigues' formula)."""
-    k = np.array(
+def _cross_matrix(axis):
+    """K with K v = axis x v."""
+    return np.array(
         [[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]]
     )
-    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
-    T = np.zeros((len(angles), 4, 4))
-    T[:, :3, :3] = np.eye(3) + s * k + (1.0 - c) * (k @ k)
-    T[:, 3, 3] = 1.0
-    return T
+
+
+def _times(R, A):
+    """R @ A for rotations R (N, 3, 3) and one matrix A (3, 3) or vector A
+    (3,), as a single (3N, 3) @ A product (a stacked matmul is slower)."""
+    return (R.reshape(-1, 3) @ A).reshape(R.shape[:2] + A.shape[1:])
+
+
+@dataclasses.dataclass
+class ChainPoses:
+    """Poses in the pelvis frame along a leg, for N sets of leg angles.
+
+    Args:
+        R_F: (6, N, 3, 3) each joint's frame on its parent before its
+            rotation (chain order).
+        R_M: (6, N, 3, 3) the same after it (rigid with the joint's child).
+        p_F: (6, N, 3) the joint origins (m), common to both.
+        R_Sole, p_Sole: (N, 3, 3) and (N, 3) the sole frame's.
+    """
+
+    R_F: np.ndarray
+    R_M: np.ndarray
+    p_F: np.ndarray
+    R_Sole: np.ndarray
+    p_Sole: np.ndarray
 
 
 def rotation_log(R) -> np.ndarray:
@@ -111,23 +132,27 @@ class LegChain:
         fixed.append(
             current @ _homogeneous(handles.foot_frame[side].GetFixedPoseInBodyFrame())
         )
-        self.fixed = np.array(fixed)
+        fixed = np.array(fixed)
+        self.fixed = fixed
+        self._fixed_R, self._fixed_p = fixed[:, :3, :3], fixed[:, :3, 3]
         self.axes = np.array(self.axes)
+        self._K = np.array([_cross_matrix(a) for a in self.axes])
+        self._KK = self._K @ self._K
         # Chain position of each role, and back.
         self.role_to_chain = np.array([chain_names.index(n) for n in names])
         self.chain_to_role = np.argsort(self.role_to_chain)
         self.joints = [by_name[n] for n in names]
         self.lower = np.array([j.position_lower_limits()[0] for j in self.joints])
         self.upper = np.array([j.position_upper_limits()[0] for j in self.joints])
-        frames = self._joint_frames(np.zeros((1, 6)))
-        axes_P = np.einsum("kij,kj->ki", frames[:, 0, :3, :3], self.axes)
+        zero = self.poses(np.zeros((1, 6)))
+        axes_P = np.einsum("kij,kj->ki", zero.R_F[:, 0], self.axes)
         self.signs = np.array(
             [
                 np.sign(axes_P[self.role_to_chain[i], ROLE_AXES[role]])
                 for i, role in enumerate(LEG_ROLES)
             ]
         )
-        origins = frames[:, 0, :3, 3]
+        origins = zero.p_F[:, 0]
         self.link_lengths = np.linalg.norm(np.diff(origins, axis=0), axis=1)
         self.side = side
 
@@ -145,23 +170,39 @@ class LegChain:
             body = joint.parent_body()
         return path[::-1]
 
-    def _joint_frames(self, q_chain):
-        """(6, N, 4, 4) pose of each joint's frame in the pelvis frame before
-        its rotation, and (N, 4, 4) the sole frame's, for chain-order angles."""
+    def poses(self, q_chain) -> ChainPoses:
+        """The ChainPoses of chain-order angles q_chain (N, 6): products of
+        the fixed transforms and Rodrigues' rotations R (I + s K + (1 - c)
+        K^2) about the axes, rotations and translations apart."""
         n = len(q_chain)
-        T = np.broadcast_to(self.fixed[0], (n, 4, 4))
-        frames = []
+        s, c = np.sin(q_chain), np.cos(q_chain)
+        R_F, R_M, p_F = (
+            np.empty((6, n, 3, 3)),
+            np.empty((6, n, 3, 3)),
+            np.empty((6, n, 3)),
+        )
+        R = np.broadcast_to(self._fixed_R[0], (n, 3, 3))
+        p = np.broadcast_to(self._fixed_p[0], (n, 3))
         for i in range(6):
-            T = T if i == 0 else T @ self.fixed[i]
-            frames.append(T)
-            T = T @ _rotations(self.axes[i], q_chain[:, i])
-        self._last = T @ self.fixed[6]
-        return np.array(frames)
+            if i > 0:
+                p = _times(R, self._fixed_p[i]) + p
+                R = _times(R, self._fixed_R[i])
+            R_F[i], p_F[i] = R, p
+            R = (
+                R
+                + s[:, i, None, None] * _times(R, self._K[i])
+                + (1.0 - c[:, i, None, None]) * _times(R, self._KK[i])
+            )
+            R_M[i] = R
+        p_Sole = _times(R, self._fixed_p[6]) + p
+        return ChainPoses(R_F, R_M, p_F, _times(R, self._fixed_R[6]), p_Sole)
 
     def forward(self, q) -> np.ndarray:
         """(N, 4, 4) X_PelvisSole for leg angles q (N, 6), LEG_ROLES order."""
-        self._joint_frames(np.asarray(q, dtype=float)[:, self.chain_to_role])
-        return self._last
+        poses = self.poses(np.asarray(q, dtype=float)[:, self.chain_to_role])
+        X = np.zeros((len(q), 4, 4))
+        X[:, :3, :3], X[:, :3, 3], X[:, 3, 3] = poses.R_Sole, poses.p_Sole, 1.0
+        return X
 
     def default_guess(self) -> np.ndarray:
         """(6,) a bent-knee guess in LEG_ROLES order: the knee forward, the
@@ -202,22 +243,19 @@ class LegChain:
         q = np.array(np.broadcast_to(guess, (n, 6)))[:, self.chain_to_role]
         damping = 1e-8 * np.eye(6)
         for _ in range(max_iterations):
-            frames = self._joint_frames(q)
-            X = self._last
+            poses = self.poses(q)
             error = np.concatenate(
                 [
-                    rotation_log(R @ np.transpose(X[:, :3, :3], (0, 2, 1))),
-                    p - X[:, :3, 3],
+                    rotation_log(R @ np.transpose(poses.R_Sole, (0, 2, 1))),
+                    p - poses.p_Sole,
                 ],
                 axis=1,
             )
             worst = np.max(np.abs(error))
             if worst < tolerance:
                 break
-            w = np.transpose(
-                np.einsum("knij,kj->kni", frames[..., :3, :3], self.axes), (1, 0, 2)
-            )
-            r = X[:, None, :3, 3] - np.transpose(frames[:, :, :3, 3], (1, 0, 2))
+            w = np.transpose(np.einsum("knij,kj->kni", poses.R_F, self.axes), (1, 0, 2))
+            r = poses.p_Sole[:, None] - np.transpose(poses.p_F, (1, 0, 2))
             J = np.concatenate([w, np.cross(w, r)], axis=2).transpose(0, 2, 1)
             JJt = J @ np.transpose(J, (0, 2, 1)) + damping
             q = q + np.einsum(

@@ -20,6 +20,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from zmpwalk.models.humanoid_posture import WalkingPostureSolver, posture_com_height
+from zmpwalk.models.level_pelvis_com import LevelPelvisCom
 from zmpwalk.models.robot_file import SIDES
 
 
@@ -59,6 +60,8 @@ class HumanoidCentroidalIk:
             0,
         ]
         self._guess = {s: self._posture.guess[s] for s in SIDES}
+        self._com = LevelPelvisCom(self.plant, self.robot, self.chains, self.positions)
+        self._initial_com_offset = None
 
     def CreateScratchContext(self):
         return self.plant.CreateDefaultContext()
@@ -73,10 +76,13 @@ class HumanoidCentroidalIk:
 
     def initial_com_offset(self) -> np.ndarray:
         """m, CoM minus pelvis position in the walking posture: a first
-        guess for ``Solve``."""
-        com_height = posture_com_height(self.robot_file)
-        _, X_WPelvis = self.walking_posture(com_height)
-        return np.array([0.0, 0.0, com_height]) - X_WPelvis.translation()
+        guess for ``Solve`` (solved once)."""
+        if self._initial_com_offset is None:
+            com_height = posture_com_height(self.robot_file)
+            _, X_WPelvis = self.walking_posture(com_height)
+            offset = np.array([0.0, 0.0, com_height]) - X_WPelvis.translation()
+            self._initial_com_offset = offset
+        return self._initial_com_offset.copy()
 
     def _legs(self, p_PelvisFoot, side, guess):
         return self.chains[side].solve(p_PelvisFoot, q_guess=guess)
@@ -85,10 +91,10 @@ class HumanoidCentroidalIk:
         """The model's positions q (M, num_positions) putting its CoM at
         p_WCom (M, 3) and the foot frames at p_WFeet {"right": (M, 3), ...},
         pelvis level: the same fixed point as ``Solve``, run on all samples
-        at once (the leg IK vectorised), to ``tolerance`` (m)."""
+        at once (the leg IK and the CoM, ``LevelPelvisCom``, vectorised), to
+        ``tolerance`` (m)."""
         p_WCom = np.asarray(p_WCom, dtype=float)
         samples = len(p_WCom)
-        context = self.CreateScratchContext()
         q = np.tile(self.positions, (samples, 1))
         pelvis = slice(self._pelvis_start + 4, self._pelvis_start + 7)
         p_WPelvis = p_WCom - self.initial_com_offset()
@@ -103,12 +109,8 @@ class HumanoidCentroidalIk:
                     p_PelvisFoot, side, q[np.ix_(todo, legs[side])]
                 )
             q[todo, pelvis] = p_WPelvis[todo]
-            error = np.empty((len(todo), 3))
-            for j, k in enumerate(todo):
-                self.plant.SetPositions(context, q[k])
-                error[j] = p_WCom[k] - self.plant.CalcCenterOfMassPositionInWorld(
-                    context
-                )
+            q_legs = q[np.ix_(todo, self._leg_starts)]
+            error = p_WCom[todo] - self._com.Calc(q_legs, p_WPelvis[todo])
             p_WPelvis[todo] += error
             todo = todo[np.max(np.abs(error), axis=1) >= tolerance]
             if len(todo) == 0:
