@@ -103,3 +103,49 @@ def test_pattern_system_outputs_ik_and_rate():
     desired = port.Eval(context)
     np.testing.assert_allclose(desired[:12], q, atol=1e-6)
     np.testing.assert_allclose(desired[12:], (desired[:12] - q0) / period, atol=1e-9)
+
+
+def test_batch_meets_drakes_com_and_feet_per_sample():
+    """SolveBatch on 200 random walking requests (as above, and a foot up to
+    4 cm in the air): Drake's CoM of each returned q is within 1e-9 m of the
+    request and its foot frames within 1e-9 m (flat to 1e-9) of theirs; from
+    that solution as ``q_guess``, requests moved by up to 1 mm are met as
+    well, and the angles of the unmoved requests stay within 1e-8 rad."""
+    ik = HumanoidCentroidalIk(max_iterations=50)
+    rng = np.random.default_rng(5)
+    n = 200
+    x0 = rng.uniform(0.0, 1.0, n)
+    feet = {
+        "right": np.column_stack(
+            [x0 + rng.uniform(-0.1, 0.1, n), np.full(n, -0.095), np.zeros(n)]
+        ),
+        "left": np.column_stack([x0, np.full(n, 0.095), rng.uniform(0.0, 0.04, n)]),
+    }
+    p_WCom = np.column_stack(
+        [
+            x0 + rng.uniform(-0.06, 0.06, n),
+            rng.uniform(-0.06, 0.06, n),
+            np.full(n, COM_HEIGHT),
+        ]
+    )
+    context = ik.plant.CreateDefaultContext()
+
+    def check(q, p_WCom):
+        for k in range(n):
+            ik.plant.SetPositions(context, q[k])
+            com = ik.plant.CalcCenterOfMassPositionInWorld(context)
+            np.testing.assert_allclose(com, p_WCom[k], rtol=0, atol=1e-9)
+            for side in SIDES:
+                X_WF = ik.robot.foot_frame[side].CalcPoseInWorld(context)
+                np.testing.assert_allclose(X_WF.translation(), feet[side][k], atol=1e-9)
+                np.testing.assert_allclose(
+                    X_WF.rotation().matrix(), np.eye(3), atol=1e-9
+                )
+
+    q = ik.SolveBatch(p_WCom, feet)
+    check(q, p_WCom)
+    moved = p_WCom + rng.uniform(-1e-3, 1e-3, (n, 3)) * (rng.uniform(size=(n, 1)) < 0.5)
+    q_moved = ik.SolveBatch(moved, feet, q_guess=q)
+    check(q_moved, moved)
+    same = np.all(moved == p_WCom, axis=1)
+    np.testing.assert_allclose(q_moved[same], q[same], rtol=0, atol=1e-8)

@@ -62,6 +62,7 @@ class HumanoidCentroidalIk:
         self._guess = {s: self._posture.guess[s] for s in SIDES}
         self._com = LevelPelvisCom(self.plant, self.robot, self.chains, self.positions)
         self._initial_com_offset = None
+        self._pelvis_gain = None
 
     def CreateScratchContext(self):
         return self.plant.CreateDefaultContext()
@@ -87,21 +88,64 @@ class HumanoidCentroidalIk:
     def _legs(self, p_PelvisFoot, side, guess):
         return self.chains[side].solve(p_PelvisFoot, q_guess=guess)
 
-    def SolveBatch(self, p_WCom, p_WFeet, tolerance=1e-9) -> np.ndarray:
+    def pelvis_gain(self) -> np.ndarray:
+        """(3, 3) the inverse of d p_WCom / d p_WPelvis with the feet held,
+        at the walking posture (central differences, 0.1 mm): the pelvis
+        step that cancels a CoM error to first order (solved once).
+
+        The plain fixed point (a unit gain) leaves the legs' share of the
+        error after each pass, about a fifth on the built-in humanoid; this
+        gain leaves only the derivative's change along the walk."""
+        if self._pelvis_gain is None:
+            q_legs, X_WPelvis = self.walking_posture()
+            p_WPelvis0 = X_WPelvis.translation()
+            step = 1e-4
+            p_WPelvis = p_WPelvis0 + np.vstack([step * np.eye(3), -step * np.eye(3)])
+            q = np.empty((6, 12))
+            for i, side in enumerate(SIDES):
+                p_WFoot = (
+                    p_WPelvis0
+                    + self.chains[side].forward(q_legs[None, 6 * i : 6 * i + 6])[
+                        0, :3, 3
+                    ]
+                )
+                q[:, 6 * i : 6 * i + 6] = self._legs(
+                    p_WFoot - p_WPelvis, side, q_legs[6 * i : 6 * i + 6]
+                )
+            com = self._com.Calc(q, p_WPelvis)
+            self._pelvis_gain = np.linalg.inv((com[:3] - com[3:]).T / (2 * step))
+        return self._pelvis_gain
+
+    def SolveBatch(self, p_WCom, p_WFeet, tolerance=1e-9, q_guess=None) -> np.ndarray:
         """The model's positions q (M, num_positions) putting its CoM at
         p_WCom (M, 3) and the foot frames at p_WFeet {"right": (M, 3), ...},
-        pelvis level: the same fixed point as ``Solve``, run on all samples
-        at once (the leg IK and the CoM, ``LevelPelvisCom``, vectorised), to
-        ``tolerance`` (m)."""
+        pelvis level, to ``tolerance`` (m): the fixed point of ``Solve``
+        with the pelvis step ``pelvis_gain`` times the CoM error, run on
+        all samples at once (the leg IK and the CoM, ``LevelPelvisCom``,
+        vectorised).
+
+        Args:
+            q_guess: positions (M, num_positions) to start from, e.g. the
+                solution for a nearby CoM (the last pass of the multibody
+                correction); the walking posture's offset if None.
+        """
         p_WCom = np.asarray(p_WCom, dtype=float)
         samples = len(p_WCom)
-        q = np.tile(self.positions, (samples, 1))
+        gain = self.pelvis_gain().T
         pelvis = slice(self._pelvis_start + 4, self._pelvis_start + 7)
-        p_WPelvis = p_WCom - self.initial_com_offset()
-        todo = np.arange(samples)
         legs = {s: self._leg_starts[6 * i : 6 * i + 6] for i, s in enumerate(SIDES)}
-        for side in SIDES:
-            q[:, legs[side]] = self._guess[side]
+        if q_guess is None:
+            q = np.tile(self.positions, (samples, 1))
+            p_WPelvis = p_WCom - self.initial_com_offset()
+            for side in SIDES:
+                q[:, legs[side]] = self._guess[side]
+        else:
+            q = np.array(q_guess, dtype=float)
+            p_WPelvis = q[:, pelvis].copy()
+            p_WPelvis += (
+                p_WCom - self._com.Calc(q[:, self._leg_starts], p_WPelvis)
+            ) @ gain
+        todo = np.arange(samples)
         for _ in range(self.max_iterations):
             for side in SIDES:
                 p_PelvisFoot = np.asarray(p_WFeet[side])[todo] - p_WPelvis[todo]
@@ -111,7 +155,7 @@ class HumanoidCentroidalIk:
             q[todo, pelvis] = p_WPelvis[todo]
             q_legs = q[np.ix_(todo, self._leg_starts)]
             error = p_WCom[todo] - self._com.Calc(q_legs, p_WPelvis[todo])
-            p_WPelvis[todo] += error
+            p_WPelvis[todo] += error @ gain
             todo = todo[np.max(np.abs(error), axis=1) >= tolerance]
             if len(todo) == 0:
                 return q

@@ -53,16 +53,20 @@ def MotionFromPositions(plant, context, t, q) -> WholeBodyMotion:
     return WholeBodyMotion(t, q, v, np.gradient(v, dt, axis=0))
 
 
-def SolveWholeBodyMotion(ik, t, p_WCom, p_WFeet) -> WholeBodyMotion:
+def SolveWholeBodyMotion(ik, t, p_WCom, p_WFeet, q_guess=None) -> WholeBodyMotion:
     """The nominal robot's motion that puts its CoM on ``p_WCom`` and its
     foot frames on ``p_WFeet`` at every sample.
 
     Args:
         ik: a whole-body IK (``HumanoidCentroidalIk``): ``plant``,
-            ``CreateScratchContext()`` and ``SolveBatch(p_WCom, p_WFeet)``.
+            ``CreateScratchContext()`` and ``SolveBatch(p_WCom, p_WFeet)``,
+            which takes ``q_guess=`` if one is given.
         t: sample times (s), shape (M,).
         p_WCom: CoM positions (m), shape (M, 3).
         p_WFeet: {"left": (M, 3), "right": (M, 3)} foot-frame positions (m).
+        q_guess: positions (M, num_positions) the IK starts from (a nearby
+            motion's), or None.
     """
-    q = ik.SolveBatch(p_WCom, p_WFeet)
+    guess = {} if q_guess is None else {"q_guess": q_guess}
+    q = ik.SolveBatch(p_WCom, p_WFeet, **guess)
     return MotionFromPositions(ik.plant, ik.CreateScratchContext(), t, q)

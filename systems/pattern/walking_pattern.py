@@ -195,9 +195,13 @@ def PlanWalkingPattern(
     feet = sample_feet(reference.schedule, t, options.clearance)
     window = walking_window(reference.schedule, t)
 
+    last = []  # each correction's IK starts from the last one's motion
+
     def solve_motion(pattern):
         p_WCom = np.column_stack([pattern.com, np.full(len(t), com_height)])
-        return SolveWholeBodyMotion(ik, t, p_WCom, feet)
+        q_guess = last[-1].q if last else None
+        last[:] = [SolveWholeBodyMotion(ik, t, p_WCom, feet, q_guess)]
+        return last[0]
 
     generate = sampled_generator(
         options.generator, dt, com_height, gravity, options.preview
