@@ -7,7 +7,6 @@ which would set the axis scale against the walk's ~0.1 deg.
 """
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from zmpwalk.diagrams.walk_plots import (
     fall_title,
@@ -15,6 +14,7 @@ from zmpwalk.diagrams.walk_plots import (
     mark_fall,
     shade_double_supports,
     shade_support,
+    stacked_axes,
 )
 
 ALIGNMENT_COLOR = "tab:orange"
@@ -66,8 +66,7 @@ def walk_figure(columns, schedule, title, fall_time=None, estimate_from=0.0):
     and Fig. 12 (trunk roll and pitch) of one walk; double supports shaded,
     a fall marked. ``estimate_from``: s, the end of the IMU alignment."""
     t = np.asarray(columns["t"])
-    figure = Figure(figsize=(11, 10), layout="constrained")
-    axes = figure.subplots(4, 1, sharex=True)
+    figure, axes = stacked_axes(11, 10, 4)
     for ax, axis in zip(axes[:2], ("x", "y")):
         shade_double_supports(ax, schedule)
         _zmp_panel(ax, t, columns, axis)
@@ -93,8 +92,7 @@ def balance_figure(
     """Fig. 8 (excitation, hip correction, trunk pitch) or Fig. 9 (ZMP);
     a fall marked. ``estimate_from``: s, the end of the IMU alignment."""
     t = np.asarray(columns["t"])
-    figure = Figure(figsize=(11, 8), layout="constrained")
-    axes = figure.subplots(3, 1, sharex=True)
+    figure, axes = stacked_axes(11, 8, 3)
     axes[0].plot(t, excitation_deg, label=f"{excite} pitch excitation")
     axes[0].plot(t, hip_deg, label="hip pitch correction\n(stabilizer)")
     axes[0].set_ylabel("angle (deg)")

@@ -18,7 +18,6 @@ from zmpwalk.diagrams.walk_metrics import (
     support_margin_metrics,
     zmp_tracking_metrics,
 )
-from zmpwalk.diagrams.walk_plots import planar_walk_figure
 from zmpwalk.diagrams.walk_result import WalkResult, com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_interval_margin
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE_CORNERS_F
@@ -184,6 +183,10 @@ def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
         "realtime_factor": simulated / times[0],
         "cpu_realtime_factor": simulated / times[1],
     }
+    # Only here: matplotlib costs 0.4 s to import, which a walk's parser
+    # (its flags' defaults) would pay otherwise.
+    from zmpwalk.diagrams.walk_plots import planar_walk_figure
+
     figures = {
         "walk.png": planar_walk_figure(
             scenario, planner, columns, h.plan.schedule, detector.fall_time

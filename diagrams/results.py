@@ -152,14 +152,33 @@ def write_csv(path: Path, columns: dict[str, np.ndarray]) -> None:
 
 
 def csv_text(columns: dict[str, np.ndarray]) -> str:
-    """The text ``write_csv`` writes."""
+    """The text ``write_csv`` writes, as ``csv.writer`` writes it: a header
+    of the names, then one line per row, numbers in their shortest
+    round-trip form (repr), strings quoted where they need it, None empty."""
     names = list(columns)
-    rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
+    values = [np.asarray(columns[n]) for n in names]
+    # One %-format per line, and each distinct string quoted once: the float
+    # reprs are the cost, not csv.writer's checks of every value.
+    line = ",".join("%s" if v.dtype.kind in "OSU" else "%r" for v in values) + "\n"
+    cells = [_csv_cells(v) if v.dtype.kind in "OSU" else v.tolist() for v in values]
+    return _csv_line(names) + "".join(line % row for row in zip(*cells))
+
+
+def _csv_line(row) -> str:
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(names)
-    writer.writerows(rows)
+    csv.writer(buffer, lineterminator="\n").writerow(row)
     return buffer.getvalue()
+
+
+def _csv_cells(column: np.ndarray) -> list[str]:
+    """The cells of a column of strings (or None), as csv.writer writes them."""
+    # Alone on a line, None and "" would be quoted (a line of one empty
+    # field); among other fields they are written as nothing.
+    text = {
+        v: "" if v is None or v == "" else _csv_line([v])[:-1]
+        for v in set(column.tolist())
+    }
+    return [text[v] for v in column.tolist()]
 
 
 def write_table_csv(path: Path, rows: list[dict]) -> None:

@@ -10,9 +10,31 @@ from matplotlib.figure import Figure
 
 from zmpwalk.systems.planning.contact_schedule import DOUBLE
 
+# Fixed margins (inches) around the axes: the y labels, the title, the x
+# label, and the legends on the right (``legend_outside``). A layout engine
+# would fit them, at the cost of a second draw of the figure (0.13 s of a
+# walk's 0.42 s savefig).
+MARGINS_IN = dict(left=0.8, top=0.4, bottom=0.55, right=2.05)
+AXES_GAP_IN = 0.2
+
 DOUBLE_SUPPORT_COLOR = "0.87"
 SUPPORT_COLOR = "tab:green"
 FALL_COLOR = "tab:red"
+
+
+def stacked_axes(width, height, rows):
+    """A Figure (``width`` x ``height`` in) and its ``rows`` axes stacked
+    with a shared x axis, inside the fixed MARGINS_IN."""
+    figure = Figure(figsize=(width, height))
+    m = MARGINS_IN
+    figure.subplots_adjust(
+        left=m["left"] / width,
+        right=1.0 - m["right"] / width,
+        top=1.0 - m["top"] / height,
+        bottom=m["bottom"] / height,
+        hspace=AXES_GAP_IN * rows / (height - m["top"] - m["bottom"]),
+    )
+    return figure, figure.subplots(rows, 1, sharex=True)
 
 
 def shade_double_supports(ax, schedule, label="double support"):
@@ -61,8 +83,7 @@ def planar_walk_figure(scenario, planner, columns, schedule, fall_time=None):
     against measured, inside the support interval; double supports shaded,
     a fall marked."""
     t = np.asarray(columns["t"])
-    figure = Figure(figsize=(11, 6.5), layout="constrained")
-    top, bottom = figure.subplots(2, 1, sharex=True)
+    figure, (top, bottom) = stacked_axes(11, 6.5, 2)
     shade_double_supports(top, schedule)
     top.plot(t, columns["com_ref_vx"], "k:", label="planned CoG")
     top.plot(t, columns["com_vx"], label="simulated CoG")

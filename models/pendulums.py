@@ -16,6 +16,8 @@ Sign conventions:
     output matrices C, D change sign.
 """
 
+import sys
+
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.math import RigidTransform
@@ -34,7 +36,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from zmpwalk.models.contact import GRAVITY
 
 
-@TemplateSystem.define("ZmpFromReactionWrench_")
+# The scope given: without it pydrake finds this module by inspect.stack(),
+# which reads the source of every frame on the stack (25 ms at import).
+@TemplateSystem.define("ZmpFromReactionWrench_", scope=sys.modules[__name__])
 def ZmpFromReactionWrench_(T):
     class Impl(LeafSystem_[T]):
         """Sagittal ZMP from the reaction wrench of the weld holding the foot.

@@ -1,13 +1,17 @@
 """Results folders (zmpwalk.diagrams.results): the default names, the staged
 write that replaces a folder whole, and the number format of the tables."""
 
+import csv
+import io
 import json
 
+import numpy as np
 import pytest
 
 from zmpwalk.diagrams import results
 from zmpwalk.diagrams.results import (
     ResultsFolderError,
+    csv_text,
     results_folder_name,
     significant,
     staged_folder,
@@ -135,3 +139,24 @@ def test_a_job_file_must_be_a_known_result_file(tmp_path):
 def test_significant_shows_small_values(value, text):
     """Four significant digits, so 1.7e-10 mm does not print as 0.000000."""
     assert significant(value) == text
+
+
+def test_csv_text_is_what_csv_writer_writes():
+    """csv_text writes byte for byte what csv.writer writes for the same
+    rows: floats (repr, shortest round trip), ints, bools, strings that need
+    quoting (a comma, a quote), None and empty strings."""
+    rng = np.random.default_rng(2)
+    n = 50
+    columns = {
+        "t": 0.005 * np.arange(n),
+        "x": rng.normal(size=n) * 10.0 ** rng.integers(-12, 12, n),
+        "count": np.arange(n),
+        "valid": rng.uniform(size=n) > 0.5,
+        "phase": rng.choice(["double", "single, right", 'a "quoted" one', ""], n),
+        "note": np.array([None if k % 3 else "ok" for k in range(n)], dtype=object),
+    }
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(list(columns))
+    writer.writerows(zip(*(np.asarray(c).tolist() for c in columns.values())))
+    assert csv_text(columns) == buffer.getvalue()

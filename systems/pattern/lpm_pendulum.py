@@ -31,7 +31,6 @@ Printed equations corrected here (the others check out):
 """
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from zmpwalk.models.contact import GRAVITY
 
@@ -71,6 +70,9 @@ def integrated_double_support(x0, xd0, x1, h_d, gravity=GRAVITY, t_max=20.0):
     1e-14). Returns (T_d (s), x' at x1 (m/s)); raises ValueError if x1 is not
     reached within ``t_max`` (s).
     """
+    # Only here: scipy.integrate costs 0.3 s to import, and the planners use
+    # the closed form.
+    from scipy.integrate import solve_ivp
 
     def arrive(t, y):
         return y[0] - x1
