@@ -15,7 +15,7 @@ from zmpwalk.diagrams.walk_metrics import (
     zmp_tracking_metrics,
 )
 from zmpwalk.diagrams.walk_result import com_and_velocity
-from zmpwalk.models.contact import LOADED_FOOT_FORCE, convex_hull, support_margin
+from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_margins
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES
 from zmpwalk.systems.control.ankle_zmp_lqr import ZMP_LOOP_FIGURES, ZmpLoopFigures
@@ -80,19 +80,16 @@ def columns_and_metrics(h, run, time_offset, window=None):
     else:
         phases = [PHASE_NAMES[STAND]] * len(t)
     com_ref = logs["com_ref"].data() if "com_ref" in logs else np.zeros((3, len(t)))
-    margin = np.full(len(t), np.nan)
+    # The sole corners of both feet, each row's loaded ones counting.
+    xy = np.concatenate([corners[s] for s in SIDES], axis=1)
+    loaded = np.repeat(forces > LOADED_FOOT_FORCE, len(xy[0]) // len(SIDES), axis=1)
+    some = loaded.any(axis=1)
     support_box = np.full((len(t), 4), np.nan)  # min x, min y, max x, max y
-    for k in range(len(t)):
-        feet = [
-            corners[s][k]
-            for i, s in enumerate(SIDES)
-            if forces[k, i] > LOADED_FOOT_FORCE
-        ]
-        if feet:
-            xy = np.vstack(feet)
-            support_box[k] = *xy.min(axis=0), *xy.max(axis=0)
-            if valid[k]:
-                margin[k] = support_margin(zmp[k], convex_hull(np.vstack(feet)))
+    support_box[some, :2] = np.where(loaded[..., None], xy, np.inf)[some].min(axis=1)
+    support_box[some, 2:] = np.where(loaded[..., None], xy, -np.inf)[some].max(axis=1)
+    margin = np.full(len(t), np.nan)
+    rows = some & valid
+    margin[rows] = support_margins(zmp[rows], xy[rows], loaded[rows])
     columns = {
         "t": t,
         "com_x": com[:, 0],

@@ -10,7 +10,6 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
-from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import EventStatus
 
@@ -61,12 +60,9 @@ def write_walk_result(out: Path, result: WalkResult) -> None:
 
 def com_and_velocity(plant, context):
     """The whole-body CoM position and velocity in the world (m, m/s)."""
-    world = plant.world_frame()
-    J = plant.CalcJacobianCenterOfMassTranslationalVelocity(
-        context, JacobianWrtVariable.kV, world, world
-    )
-    return plant.CalcCenterOfMassPositionInWorld(context), J @ plant.GetVelocities(
-        context
+    return (
+        plant.CalcCenterOfMassPositionInWorld(context),
+        plant.CalcCenterOfMassTranslationalVelocityInWorld(context),
     )
 
 

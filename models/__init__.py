@@ -17,6 +17,7 @@ from zmpwalk.models.contact import (
     convex_hull,
     support_interval_margin,
     support_margin,
+    support_margins,
 )
 from zmpwalk.models.humanoid import (
     AddHumanoid,
@@ -28,6 +29,7 @@ from zmpwalk.models.humanoid import (
 )
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
 from zmpwalk.models.leg_chain import LegChain
+from zmpwalk.models.level_pelvis_com import LevelPelvisCom
 from zmpwalk.models.pendulums import (
     MakeCompliantAnklePendulum,
     MakeDoubleInvertedPendulum,
@@ -62,6 +64,7 @@ __all__ = [
     "MakeCompliantAnklePendulum",
     "MakeDoubleInvertedPendulum",
     "LegChain",
+    "LevelPelvisCom",
     "MakeHumanoidPlant",
     "MakeKinematicHumanoid",
     "MakePlanar10Plant",
@@ -83,4 +86,5 @@ __all__ = [
     "walking_posture",
     "support_interval_margin",
     "support_margin",
+    "support_margins",
 ]

@@ -151,19 +151,41 @@ def support_margin(point, hull) -> float:
     distance to the nearest point of the polygon (not the most violated
     half-plane, which understates it near a corner).
     """
-    p = np.asarray(point, dtype=float)[:2]
-    a = np.asarray(hull, dtype=float)
-    b = np.roll(a, -1, axis=0)
-    edge = b - a
-    length = np.linalg.norm(edge, axis=1)
-    # Inward normals of a counter-clockwise polygon.
-    normal = np.column_stack([-edge[:, 1], edge[:, 0]]) / length[:, None]
-    inside = np.min(np.sum((p - a) * normal, axis=1))
-    if inside >= 0.0:
-        return float(inside)
-    s = np.clip(np.sum((p - a) * edge, axis=1) / length**2, 0.0, 1.0)
-    nearest = a + s[:, None] * edge
-    return -float(np.min(np.linalg.norm(p - nearest, axis=1)))
+    hull = np.asarray(hull, dtype=float)
+    return float(support_margins(np.asarray(point)[None], hull[None])[0])
+
+
+def support_margins(points, vertices, used=None) -> np.ndarray:
+    """``support_margin`` of each 2-D point (N, 2) to the convex hull of its
+    row of vertices (N, K, 2), of those ``used`` ((N, K) bool; all if None);
+    NaN for a row with fewer than two. Vectorised: the hull's edges are the
+    pairs a -> b of used vertices with every used vertex left of or on the
+    line (collinear vertices split an edge, which changes no distance)."""
+    p = np.asarray(points, dtype=float)[:, None, :2]
+    V = np.asarray(vertices, dtype=float)[..., :2]
+    n, k = V.shape[:2]
+    used = np.ones((n, k), dtype=bool) if used is None else np.asarray(used, bool)
+    i, j = np.nonzero(~np.eye(k, dtype=bool))
+    a, edge = V[:, i], V[:, j] - V[:, i]
+    rel = V[:, None, :, :] - a[:, :, None, :]
+    cross = edge[..., None, 0] * rel[..., 1] - edge[..., None, 1] * rel[..., 0]
+    length = np.sqrt(np.sum(edge * edge, axis=2))
+    is_edge = (
+        used[:, i]
+        & used[:, j]
+        & (length > 0.0)
+        & np.all((cross >= 0.0) | ~used[:, None, :], axis=2)
+    )
+    length = np.where(is_edge, length, 1.0)
+    # Inward normals of the counter-clockwise edges.
+    normal = np.stack([-edge[..., 1], edge[..., 0]], axis=2) / length[..., None]
+    inside = np.min(np.where(is_edge, np.sum((p - a) * normal, axis=2), np.inf), 1)
+    s = np.clip(np.sum((p - a) * edge, axis=2) / length**2, 0.0, 1.0)
+    nearest = a + s[..., None] * edge
+    gap = np.sqrt(np.sum((p - nearest) ** 2, axis=2))
+    outside = -np.min(np.where(is_edge, gap, np.inf), axis=1)
+    margin = np.where(inside >= 0.0, inside, outside)
+    return np.where(is_edge.any(axis=1), margin, np.nan)
 
 
 def support_interval_margin(x, x_min, x_max):

@@ -15,6 +15,8 @@ The pattern knows only the *nominal* robot (its robot file without the
 simulated model error: trunk CoM offset, payload).
 """
 
+import functools
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
@@ -61,7 +63,6 @@ class HumanoidCentroidalIk:
         ]
         self._guess = {s: self._posture.guess[s] for s in SIDES}
         self._com = LevelPelvisCom(self.plant, self.robot, self.chains, self.positions)
-        self._initial_com_offset = None
         self._pelvis_gain = None
 
     def CreateScratchContext(self):
@@ -75,15 +76,18 @@ class HumanoidCentroidalIk:
             com_height = posture_com_height(self.robot_file)
         return self._posture.solve(com_height, foot_separation)
 
+    @functools.cached_property
+    def _standing(self):
+        """(CoM height, q_legs, X_WPelvis) of the walking posture at the
+        robot file's CoM height, solved once."""
+        com_height = posture_com_height(self.robot_file)
+        return (com_height, *self.walking_posture(com_height))
+
     def initial_com_offset(self) -> np.ndarray:
         """m, CoM minus pelvis position in the walking posture: a first
-        guess for ``Solve`` (solved once)."""
-        if self._initial_com_offset is None:
-            com_height = posture_com_height(self.robot_file)
-            _, X_WPelvis = self.walking_posture(com_height)
-            offset = np.array([0.0, 0.0, com_height]) - X_WPelvis.translation()
-            self._initial_com_offset = offset
-        return self._initial_com_offset.copy()
+        guess for ``Solve``."""
+        com_height, _, X_WPelvis = self._standing
+        return np.array([0.0, 0.0, com_height]) - X_WPelvis.translation()
 
     def _legs(self, p_PelvisFoot, side, guess):
         return self.chains[side].solve(p_PelvisFoot, q_guess=guess)
@@ -97,7 +101,7 @@ class HumanoidCentroidalIk:
         error after each pass, about a fifth on the built-in humanoid; this
         gain leaves only the derivative's change along the walk."""
         if self._pelvis_gain is None:
-            q_legs, X_WPelvis = self.walking_posture()
+            _, q_legs, X_WPelvis = self._standing
             p_WPelvis0 = X_WPelvis.translation()
             step = 1e-4
             p_WPelvis = p_WPelvis0 + np.vstack([step * np.eye(3), -step * np.eye(3)])
