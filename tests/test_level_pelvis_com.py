@@ -48,3 +48,46 @@ def test_matches_drakes_com_per_sample(robot, renamed):
         expected[k] = plant.CalcCenterOfMassPositionInWorld(context)
     np.testing.assert_allclose(com.Calc(q_legs, p_WPelvis), expected, atol=1e-12)
     assert com.total_mass == pytest.approx(plant.CalcTotalMass(context), abs=1e-12)
+
+
+@pytest.mark.parametrize("robot", ["humanoid", "jvrc1", "renamed"])
+def test_momentum_matches_drakes_per_sample(robot, renamed):
+    """For 100 random leg angles and rates (+-0.5 rad, N(0, 1) rad/s) and a
+    level pelvis moving at N(0, 1) m/s, the batched spatial momentum about
+    the world origin equals Drake's CalcSpatialMomentumInWorldAboutPoint to
+    1e-12 relative to its largest entry."""
+    robot = renamed if robot == "renamed" else robot
+    plant, handles = MakeKinematicHumanoid(robot)
+    chains = {s: LegChain(plant, handles, s) for s in SIDES}
+    context = plant.CreateDefaultContext()
+    positions = plant.GetPositions(context)
+    com = LevelPelvisCom(plant, handles, chains, positions)
+    rng = np.random.default_rng(12)
+    n = 100
+    guess = np.concatenate([chains[s].default_guess() for s in SIDES])
+    q_legs = guess + rng.uniform(-0.5, 0.5, (n, 12))
+    v_legs = rng.normal(size=(n, 12))
+    p_WPelvis = rng.uniform(-1.0, 1.0, (n, 3))
+    v_WPelvis = rng.normal(size=(n, 3))
+    floating = handles.floating_joint
+    expected = np.empty((n, 6))
+    for k in range(n):
+        q = positions.copy()
+        q[floating.position_start() : floating.position_start() + 7] = [
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            *p_WPelvis[k],
+        ]
+        q[[j.position_start() for j in handles.leg_joints]] = q_legs[k]
+        v = np.zeros(plant.num_velocities())
+        v[floating.velocity_start() + 3 : floating.velocity_start() + 6] = v_WPelvis[k]
+        v[[j.velocity_start() for j in handles.leg_joints]] = v_legs[k]
+        plant.SetPositions(context, q)
+        plant.SetVelocities(context, v)
+        h = plant.CalcSpatialMomentumInWorldAboutPoint(context, np.zeros(3))
+        expected[k] = [*h.rotational(), *h.translational()]
+    momentum = com.CalcMomentum(q_legs, v_legs, p_WPelvis, v_WPelvis)
+    scale = np.abs(expected).max()
+    np.testing.assert_allclose(momentum, expected, rtol=0, atol=1e-12 * scale)

@@ -1,6 +1,9 @@
 """Tests of the whole-body IK: CoM and feet to leg joints."""
 
+import dataclasses
+
 import numpy as np
+import pytest
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -13,6 +16,7 @@ from zmpwalk.systems.kinematics.whole_body_ik import (
     HumanoidCentroidalIk,
     HumanoidPattern,
 )
+from zmpwalk.systems.kinematics.whole_body_motion import MotionFromPositions
 
 COM_HEIGHT = 0.814  # m, the Kaynov scenario's
 
@@ -149,3 +153,44 @@ def test_batch_meets_drakes_com_and_feet_per_sample():
     check(q_moved, moved)
     same = np.all(moved == p_WCom, axis=1)
     np.testing.assert_allclose(q_moved[same], q[same], rtol=0, atol=1e-8)
+
+
+def test_com_and_momentum_of_a_motion_match_drakes():
+    """On a motion SolveBatch and MotionFromPositions make (the CoM swaying
+    2 cm at 1 Hz over flat feet, 0.2 s at 200 Hz), CalcComAndMomentum gives
+    Drake's CoM (1e-12 m) and spatial momentum about the origin (1e-12 of
+    its largest entry) at every sample; a motion that turns the pelvis is
+    refused."""
+    ik = HumanoidCentroidalIk(max_iterations=50)
+    t = 0.005 * np.arange(40)
+    n = len(t)
+    p_WCom = np.column_stack(
+        [
+            0.02 * np.sin(2 * np.pi * t),
+            0.01 * np.cos(2 * np.pi * t),
+            np.full(n, COM_HEIGHT),
+        ]
+    )
+    feet = {
+        "right": np.tile([0.0, -0.095, 0.0], (n, 1)),
+        "left": np.tile([0.0, 0.095, 0.0], (n, 1)),
+    }
+    context = ik.CreateScratchContext()
+    motion = MotionFromPositions(ik.plant, context, t, ik.SolveBatch(p_WCom, feet))
+    com, momentum = ik.CalcComAndMomentum(motion)
+    for k in range(n):
+        ik.plant.SetPositions(context, motion.q[k])
+        ik.plant.SetVelocities(context, motion.v[k])
+        h = ik.plant.CalcSpatialMomentumInWorldAboutPoint(context, np.zeros(3))
+        np.testing.assert_allclose(
+            com[k], ik.plant.CalcCenterOfMassPositionInWorld(context), atol=1e-12
+        )
+        expected = [*h.rotational(), *h.translational()]
+        np.testing.assert_allclose(
+            momentum[k], expected, rtol=0, atol=1e-12 * np.abs(momentum).max()
+        )
+    turned = motion.q.copy()
+    start = ik.robot.floating_joint.position_start()
+    turned[:, start : start + 4] = [np.cos(0.05), 0.0, 0.0, np.sin(0.05)]
+    with pytest.raises(ValueError, match="turns the pelvis"):
+        ik.CalcComAndMomentum(dataclasses.replace(motion, q=turned))

@@ -168,6 +168,31 @@ class HumanoidCentroidalIk:
             f"to {tolerance} m in {self.max_iterations} passes"
         )
 
+    def CalcComAndMomentum(self, motion):
+        """(p_WCom (M, 3), the spatial momentum [L_O, P] (M, 6) about the
+        world origin, world axes) of a motion of ``self.plant`` with the
+        pelvis level and the other joints as ``SolveBatch`` leaves them,
+        vectorised (``LevelPelvisCom``).
+
+        Raises:
+            ValueError: a motion that turns the pelvis or moves other joints.
+        """
+        q, v = motion.q, motion.v
+        fixed = np.ones(len(self.positions), dtype=bool)
+        fixed[self._leg_starts] = False
+        fixed[self._pelvis_start + 4 : self._pelvis_start + 7] = False
+        if np.any(q[:, fixed] != self.positions[fixed]):
+            raise ValueError("the motion turns the pelvis or moves other joints")
+        floating = self.robot.floating_joint.velocity_start()
+        legs = [j.velocity_start() for j in self.robot.leg_joints]
+        pelvis = slice(self._pelvis_start + 4, self._pelvis_start + 7)
+        q_legs = q[:, self._leg_starts]
+        p_WCom = self._com.Calc(q_legs, q[:, pelvis])
+        momentum = self._com.CalcMomentum(
+            q_legs, v[:, legs], q[:, pelvis], v[:, floating + 3 : floating + 6]
+        )
+        return p_WCom, momentum
+
     def Solve(self, context, p_WCom, p_WFeet, p_PelvisCom_guess, q_guess=None):
         """Leg angles putting the model's CoM at p_WCom (3) and the foot frames
         at p_WFeet {"right": [x, y, z], "left": ...} (flat), pelvis level.

@@ -82,6 +82,7 @@ def CorrectForMultibody(
     tolerance: float = 2e-4,
     base: ComPattern | None = None,
     axes: int = 2,
+    ground_wrench: Callable[[WholeBodyMotion], GroundWrench] | None = None,
 ) -> MultibodyPattern:
     """Iterates the two-stage correction (module docstring).
 
@@ -101,9 +102,16 @@ def CorrectForMultibody(
             the generator's own pattern G(u).
         axes: the ZMP axes followed, the first ``axes`` of [x, y]: 2, or 1
             for a sagittal robot (x; zmp_ref and the patterns (M, 1)).
+        ground_wrench: the ground wrench of a motion of ``plant`` (e.g. a
+            vectorised one); ``CalcGroundWrench`` if None.
     """
     zmp_ref = np.asarray(zmp_ref, dtype=float)
-    context = plant.CreateDefaultContext()
+    if ground_wrench is None:
+        context = plant.CreateDefaultContext()
+
+        def ground_wrench(motion):
+            return CalcGroundWrench(plant, context, motion)
+
     generator_zmp = zmp_ref.copy()
     history = []
     for correction in range(corrections + 1):
@@ -112,7 +120,7 @@ def CorrectForMultibody(
         else:
             pattern = _added(base, generate(t, generator_zmp - zmp_ref))
         motion = solve_motion(pattern)
-        wrench = CalcGroundWrench(plant, context, motion)
+        wrench = ground_wrench(motion)
         zmp = wrench.zmp()[:, :axes]
         error = zmp_ref - zmp
         history.append(float(np.sqrt(np.mean(np.sum(error[window] ** 2, axis=1)))))

@@ -70,8 +70,21 @@ def CalcGroundWrench(plant, context, motion: WholeBodyMotion) -> GroundWrench:
         momentum[k, :3] = h.rotational()
         momentum[k, 3:] = h.translational()
         p_WCom[k] = plant.CalcCenterOfMassPositionInWorld(context)
-    rate = np.gradient(momentum, motion.dt, axis=0)
     weight = plant.CalcTotalMass(context) * plant.gravity_field().gravity_vector()
+    return GroundWrenchFromMomentum(momentum, p_WCom, motion.dt, weight)
+
+
+def GroundWrenchFromMomentum(momentum, p_WCom, dt, weight) -> GroundWrench:
+    """Newton-Euler for the whole body (module docstring) from its sampled
+    spatial momentum about the world origin.
+
+    Args:
+        momentum: [L_O, P] (M, 6) (N m s, kg m/s), world axes.
+        p_WCom: the CoM (M, 3) (m).
+        dt: s, the sample period.
+        weight: m g_W (N), the whole body's weight vector.
+    """
+    rate = np.gradient(momentum, dt, axis=0)
     force = rate[:, 3:] - weight
     moment = rate[:, :3] - np.cross(p_WCom, weight)
     return GroundWrench(force, moment, p_WCom)

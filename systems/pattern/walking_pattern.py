@@ -39,6 +39,7 @@ from zmpwalk.systems.pattern.multibody_correction import (
     CorrectForMultibody,
     MultibodyPattern,
 )
+from zmpwalk.systems.pattern.multibody_zmp import GroundWrenchFromMomentum
 from zmpwalk.systems.planning.contact_schedule import SINGLE, ContactSchedule
 from zmpwalk.systems.planning.swing_foot import DEFAULT_CLEARANCE, sample_feet
 from zmpwalk.systems.planning.zmp_reference import ZmpReference
@@ -206,8 +207,23 @@ def PlanWalkingPattern(
     generate = sampled_generator(
         options.generator, dt, com_height, gravity, options.preview
     )
+    weight = ik.plant.CalcTotalMass(ik.CreateScratchContext()) * np.array(
+        ik.plant.gravity_field().gravity_vector()
+    )
+
+    def ground_wrench(motion):
+        p_WCom, momentum = ik.CalcComAndMomentum(motion)
+        return GroundWrenchFromMomentum(momentum, p_WCom, dt, weight)
+
     corrected = CorrectForMultibody(
-        t, zmp_ref, generate, solve_motion, ik.plant, window, options.corrections
+        t,
+        zmp_ref,
+        generate,
+        solve_motion,
+        ik.plant,
+        window,
+        options.corrections,
+        ground_wrench=ground_wrench,
     )
     motion = corrected.motion
     legs = [joint.position_start() for joint in ik.robot.leg_joints]
