@@ -81,6 +81,13 @@ def rotation_log(R) -> np.ndarray:
     return w * scale[:, None]
 
 
+def damped_step(J, rhs, damping=1e-8) -> np.ndarray:
+    """Damped least squares J^T (J J^T + damping 1)^-1 rhs for Jacobians J
+    (N, 6, 6) and right-hand sides rhs (N, 6, k)."""
+    JJt = J @ np.transpose(J, (0, 2, 1)) + damping * np.eye(J.shape[1])
+    return np.einsum("nji,njk->nik", J, np.linalg.solve(JJt, rhs))
+
+
 class LegChain:
     """One leg of a humanoid (``HumanoidHandles``) as a serial chain.
 
@@ -204,6 +211,23 @@ class LegChain:
         X[:, :3, :3], X[:, :3, 3], X[:, 3, 3] = poses.R_Sole, poses.p_Sole, 1.0
         return X
 
+    @staticmethod
+    def pose_error(poses: ChainPoses, p_PelvisSole, R_PelvisSole) -> np.ndarray:
+        """(N, 6) [rotation vector (rad); position (m)] from the sole's pose
+        in ``poses`` to the target (the pelvis frame's axes)."""
+        R_error = R_PelvisSole @ np.transpose(poses.R_Sole, (0, 2, 1))
+        return np.concatenate(
+            [rotation_log(R_error), p_PelvisSole - poses.p_Sole], axis=1
+        )
+
+    def jacobian(self, poses: ChainPoses) -> np.ndarray:
+        """(N, 6, 6) the Jacobian in q_chain of the sole's pose (angular and
+        linear velocity per unit joint rate, pelvis axes; minus that of
+        ``pose_error``)."""
+        w = np.transpose(np.einsum("knij,kj->kni", poses.R_F, self.axes), (1, 0, 2))
+        r = poses.p_Sole[:, None] - np.transpose(poses.p_F, (1, 0, 2))
+        return np.concatenate([w, np.cross(w, r)], axis=2).transpose(0, 2, 1)
+
     def default_guess(self) -> np.ndarray:
         """(6,) a bent-knee guess in LEG_ROLES order: the knee forward, the
         hip and ankle pitched back, whatever the axis signs."""
@@ -241,26 +265,13 @@ class LegChain:
         )
         guess = self.default_guess() if q_guess is None else np.asarray(q_guess, float)
         q = np.array(np.broadcast_to(guess, (n, 6)))[:, self.chain_to_role]
-        damping = 1e-8 * np.eye(6)
         for _ in range(max_iterations):
             poses = self.poses(q)
-            error = np.concatenate(
-                [
-                    rotation_log(R @ np.transpose(poses.R_Sole, (0, 2, 1))),
-                    p - poses.p_Sole,
-                ],
-                axis=1,
-            )
+            error = self.pose_error(poses, p, R)
             worst = np.max(np.abs(error))
             if worst < tolerance:
                 break
-            w = np.transpose(np.einsum("knij,kj->kni", poses.R_F, self.axes), (1, 0, 2))
-            r = poses.p_Sole[:, None] - np.transpose(poses.p_F, (1, 0, 2))
-            J = np.concatenate([w, np.cross(w, r)], axis=2).transpose(0, 2, 1)
-            JJt = J @ np.transpose(J, (0, 2, 1)) + damping
-            q = q + np.einsum(
-                "nji,nj->ni", J, np.linalg.solve(JJt, error[:, :, None])[:, :, 0]
-            )
+            q = q + damped_step(self.jacobian(poses), error[:, :, None])[:, :, 0]
         else:
             bad = np.max(np.abs(error), axis=1) >= tolerance
             reach = np.linalg.norm(p[bad] - self.fixed[0][:3, 3], axis=1).max()

@@ -126,15 +126,43 @@ class LevelPelvisCom:
         """(N, 3) p_WCom (m) for leg angles q_legs (N, 12; leg_joints order:
         LEG_ROLES, right leg then left; rad) and pelvis positions p_WPelvis
         (N, 3) (m), the pelvis level."""
+        com = self.com_in_pelvis(self.leg_poses(q_legs))
+        return np.asarray(p_WPelvis, dtype=float) + com
+
+    def leg_poses(self, q_legs) -> dict:
+        """{side: ChainPoses} of leg angles q_legs (N, 12, as ``Calc``)."""
         q_legs = np.asarray(q_legs, dtype=float)
-        moment = np.broadcast_to(self._pelvis_moment, (len(q_legs), 3)).copy()
-        for s, side in enumerate(SIDES):
-            chain = self.chains[side]
-            poses = chain.poses(q_legs[:, 6 * s : 6 * s + 6][:, chain.chain_to_role])
+        return {
+            side: chain.poses(q_legs[:, 6 * s : 6 * s + 6][:, chain.chain_to_role])
+            for s, (side, chain) in enumerate(self.chains.items())
+        }
+
+    def com_in_pelvis(self, poses) -> np.ndarray:
+        """(N, 3) the CoM in the pelvis frame (m) for the legs' ``poses``
+        ({side: ChainPoses})."""
+        n = len(poses[SIDES[0]].p_Sole)
+        moment = np.broadcast_to(self._pelvis_moment, (n, 3)).copy()
+        for side in SIDES:
             m, m_c = self._leg_moments[side]
-            moment += np.einsum("knij,kj->ni", poses.R_M, m_c)
-            moment += np.tensordot(m, poses.p_F, axes=1)
-        return np.asarray(p_WPelvis, dtype=float) + moment / self.total_mass
+            moment += np.einsum("knij,kj->ni", poses[side].R_M, m_c)
+            moment += np.tensordot(m, poses[side].p_F, axes=1)
+        return moment / self.total_mass
+
+    def com_jacobian(self, poses) -> dict:
+        """{side: (N, 3, 6)} d com_in_pelvis / d q_chain of each leg (chain
+        order): joint j moves the CoM of everything below it, a_j x (sum
+        m_i (p_PCi - p_PMj)) / m over the segments i from j on."""
+        out = {}
+        for side in SIDES:
+            chain, pose = self.chains[side], poses[side]
+            m, m_c = self._leg_moments[side]
+            m_p = np.einsum("knij,kj->kni", pose.R_M, m_c) + m[:, None, None] * pose.p_F
+            tail = np.cumsum(m_p[::-1], axis=0)[::-1]
+            tail_mass = np.cumsum(m[::-1])[::-1]
+            a = np.einsum("knij,kj->kni", pose.R_F, chain.axes)
+            lever = tail - tail_mass[:, None, None] * pose.p_F
+            out[side] = np.transpose(np.cross(a, lever), (1, 2, 0)) / self.total_mass
+        return out
 
     def CalcMomentum(self, q_legs, v_legs, p_WPelvis, v_WPelvis) -> np.ndarray:
         """(N, 6) the spatial momentum [L_O (N m s), P (kg m/s)] about the

@@ -9,12 +9,17 @@ p_pelvis <- p_pelvis + (p_com_request - p_com(q(p_pelvis))) on a kinematic
 copy of the model, as the walking posture (``models.humanoid_posture``) does.
 The pelvis and trunk carry most of the mass (71% on the built-in humanoid),
 so each pass shrinks the error by the legs' share; starting from the last
-tick's pelvis-to-CoM offset, one or two passes reach 0.1 mm.
+tick's pelvis-to-CoM offset, one or two passes reach 0.1 mm. A whole planned
+walk is solved at once (``SolveBatch``) by Newton's method on the same
+equations, pelvis and legs together, with the CoM and its Jacobian from the
+legs' frames (``models.level_pelvis_com``): four steps from the walking
+posture, two or three from a nearby solution.
 
 The pattern knows only the *nominal* robot (its robot file without the
 simulated model error: trunk CoM offset, payload).
 """
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -22,6 +27,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from zmpwalk.models.humanoid_posture import WalkingPostureSolver, posture_com_height
+from zmpwalk.models.leg_chain import damped_step
 from zmpwalk.models.level_pelvis_com import LevelPelvisCom
 from zmpwalk.models.robot_file import SIDES
 
@@ -63,7 +69,6 @@ class HumanoidCentroidalIk:
         ]
         self._guess = {s: self._posture.guess[s] for s in SIDES}
         self._com = LevelPelvisCom(self.plant, self.robot, self.chains, self.positions)
-        self._pelvis_gain = None
 
     def CreateScratchContext(self):
         return self.plant.CreateDefaultContext()
@@ -92,41 +97,21 @@ class HumanoidCentroidalIk:
     def _legs(self, p_PelvisFoot, side, guess):
         return self.chains[side].solve(p_PelvisFoot, q_guess=guess)
 
-    def pelvis_gain(self) -> np.ndarray:
-        """(3, 3) the inverse of d p_WCom / d p_WPelvis with the feet held,
-        at the walking posture (central differences, 0.1 mm): the pelvis
-        step that cancels a CoM error to first order (solved once).
-
-        The plain fixed point (a unit gain) leaves the legs' share of the
-        error after each pass, about a fifth on the built-in humanoid; this
-        gain leaves only the derivative's change along the walk."""
-        if self._pelvis_gain is None:
-            _, q_legs, X_WPelvis = self._standing
-            p_WPelvis0 = X_WPelvis.translation()
-            step = 1e-4
-            p_WPelvis = p_WPelvis0 + np.vstack([step * np.eye(3), -step * np.eye(3)])
-            q = np.empty((6, 12))
-            for i, side in enumerate(SIDES):
-                p_WFoot = (
-                    p_WPelvis0
-                    + self.chains[side].forward(q_legs[None, 6 * i : 6 * i + 6])[
-                        0, :3, 3
-                    ]
-                )
-                q[:, 6 * i : 6 * i + 6] = self._legs(
-                    p_WFoot - p_WPelvis, side, q_legs[6 * i : 6 * i + 6]
-                )
-            com = self._com.Calc(q, p_WPelvis)
-            self._pelvis_gain = np.linalg.inv((com[:3] - com[3:]).T / (2 * step))
-        return self._pelvis_gain
-
-    def SolveBatch(self, p_WCom, p_WFeet, tolerance=1e-9, q_guess=None) -> np.ndarray:
+    def SolveBatch(
+        self, p_WCom, p_WFeet, tolerance=1e-9, q_guess=None, foot_tolerance=1e-10
+    ) -> np.ndarray:
         """The model's positions q (M, num_positions) putting its CoM at
-        p_WCom (M, 3) and the foot frames at p_WFeet {"right": (M, 3), ...},
-        pelvis level, to ``tolerance`` (m): the fixed point of ``Solve``
-        with the pelvis step ``pelvis_gain`` times the CoM error, run on
-        all samples at once (the leg IK and the CoM, ``LevelPelvisCom``,
-        vectorised).
+        p_WCom (M, 3) within ``tolerance`` (m) and the foot frames at
+        p_WFeet {"right": (M, 3), ...}, flat, within ``foot_tolerance`` (m,
+        rad), pelvis level.
+
+        The same solution as ``Solve``'s fixed point, by Newton's method on
+        the pelvis position and both legs' angles together, all samples at
+        once: each leg's step is its damped IK step (``damped_step``) less
+        the part the pelvis step dp takes, dq = J^-1 (e_foot - [0; dp]), and
+        dp makes the CoM's linearized error vanish, (1 - sum C J^-1 [0; 1])
+        dp = e_com - sum C J^-1 e_foot, with C the CoM's Jacobian in the
+        leg's angles (``LevelPelvisCom.com_jacobian``).
 
         Args:
             q_guess: positions (M, num_positions) to start from, e.g. the
@@ -135,38 +120,65 @@ class HumanoidCentroidalIk:
         """
         p_WCom = np.asarray(p_WCom, dtype=float)
         samples = len(p_WCom)
-        gain = self.pelvis_gain().T
         pelvis = slice(self._pelvis_start + 4, self._pelvis_start + 7)
         legs = {s: self._leg_starts[6 * i : 6 * i + 6] for i, s in enumerate(SIDES)}
         if q_guess is None:
             q = np.tile(self.positions, (samples, 1))
-            p_WPelvis = p_WCom - self.initial_com_offset()
+            q[:, pelvis] = p_WCom - self.initial_com_offset()
             for side in SIDES:
                 q[:, legs[side]] = self._guess[side]
         else:
             q = np.array(q_guess, dtype=float)
-            p_WPelvis = q[:, pelvis].copy()
-            p_WPelvis += (
-                p_WCom - self._com.Calc(q[:, self._leg_starts], p_WPelvis)
-            ) @ gain
         todo = np.arange(samples)
+        flat = np.broadcast_to(np.eye(3), (samples, 3, 3))
+        lift = np.zeros((6, 3))
+        lift[3:] = np.eye(3)  # a pelvis step dp moves the sole by -dp
         for _ in range(self.max_iterations):
-            for side in SIDES:
-                p_PelvisFoot = np.asarray(p_WFeet[side])[todo] - p_WPelvis[todo]
-                q[np.ix_(todo, legs[side])] = self._legs(
-                    p_PelvisFoot, side, q[np.ix_(todo, legs[side])]
+            p_WPelvis = q[todo, pelvis]
+            poses = self._com.leg_poses(q[np.ix_(todo, self._leg_starts)])
+            e_com = p_WCom[todo] - p_WPelvis - self._com.com_in_pelvis(poses)
+            e_feet = {
+                side: self.chains[side].pose_error(
+                    poses[side],
+                    np.asarray(p_WFeet[side])[todo] - p_WPelvis,
+                    flat[: len(todo)],
                 )
-            q[todo, pelvis] = p_WPelvis[todo]
-            q_legs = q[np.ix_(todo, self._leg_starts)]
-            error = p_WCom[todo] - self._com.Calc(q_legs, p_WPelvis[todo])
-            p_WPelvis[todo] += error @ gain
-            todo = todo[np.max(np.abs(error), axis=1) >= tolerance]
-            if len(todo) == 0:
+                for side in SIDES
+            }
+            going = np.abs(e_com).max(axis=1) >= tolerance
+            for e in e_feet.values():
+                going |= np.abs(e).max(axis=1) >= foot_tolerance
+            if not going.any():
+                self._check_limits(q)
                 return q
+            todo, poses = todo[going], {s: _rows(p, going) for s, p in poses.items()}
+            C = self._com.com_jacobian(poses)
+            A, b = np.broadcast_to(np.eye(3), (len(todo), 3, 3)), e_com[going]
+            steps = {}
+            for side in SIDES:
+                rhs = np.concatenate(
+                    [
+                        e_feet[side][going][:, :, None],
+                        np.broadcast_to(lift, (len(todo), 6, 3)),
+                    ],
+                    axis=2,
+                )
+                steps[side] = damped_step(self.chains[side].jacobian(poses[side]), rhs)
+                A = A - C[side] @ steps[side][:, :, 1:]
+                b = b - (C[side] @ steps[side][:, :, :1])[:, :, 0]
+            dp = np.linalg.solve(A, b[:, :, None])
+            q[todo, pelvis] += dp[:, :, 0]
+            for side in SIDES:
+                dq = (steps[side][:, :, :1] - steps[side][:, :, 1:] @ dp)[:, :, 0]
+                q[np.ix_(todo, legs[side])] += dq[:, self.chains[side].role_to_chain]
         raise RuntimeError(
-            f"whole-body IK: the CoM of {len(todo)} samples did not converge "
-            f"to {tolerance} m in {self.max_iterations} passes"
+            f"whole-body IK: {len(todo)} samples did not converge to {tolerance} m "
+            f"in {self.max_iterations} Newton steps"
         )
+
+    def _check_limits(self, q) -> None:
+        for i, side in enumerate(SIDES):
+            self.chains[side].check_limits(q[:, self._leg_starts[6 * i : 6 * i + 6]])
 
     def CalcComAndMomentum(self, motion):
         """(p_WCom (M, 3), the spatial momentum [L_O, P] (M, 6) about the
@@ -319,3 +331,15 @@ class HumanoidPattern(LeafSystem):
         state[12:] = (q - q_previous) / self._period
         new_pelvis = discrete_state.get_mutable_vector(self._pelvis_state)
         new_pelvis.SetFromVector(np.concatenate([p_WPelvis, p_WCom - p_WPelvis]))
+
+
+def _rows(poses, rows):
+    """The ChainPoses of the samples ``rows`` (a boolean mask)."""
+    return dataclasses.replace(
+        poses,
+        R_F=poses.R_F[:, rows],
+        R_M=poses.R_M[:, rows],
+        p_F=poses.p_F[:, rows],
+        R_Sole=poses.R_Sole[rows],
+        p_Sole=poses.p_Sole[rows],
+    )
