@@ -85,7 +85,7 @@ def damped_step(J, rhs, damping=1e-8) -> np.ndarray:
     """Damped least squares J^T (J J^T + damping 1)^-1 rhs for Jacobians J
     (N, 6, 6) and right-hand sides rhs (N, 6, k)."""
     JJt = J @ np.transpose(J, (0, 2, 1)) + damping * np.eye(J.shape[1])
-    return np.einsum("nji,njk->nik", J, np.linalg.solve(JJt, rhs))
+    return np.einsum("nji,njk->nik", J, np.linalg.solve(JJt, rhs), optimize=True)
 
 
 class LegChain:
@@ -224,7 +224,9 @@ class LegChain:
         """(N, 6, 6) the Jacobian in q_chain of the sole's pose (angular and
         linear velocity per unit joint rate, pelvis axes; minus that of
         ``pose_error``)."""
-        w = np.transpose(np.einsum("knij,kj->kni", poses.R_F, self.axes), (1, 0, 2))
+        w = np.transpose(
+            np.einsum("knij,kj->kni", poses.R_F, self.axes, optimize=True), (1, 0, 2)
+        )
         r = poses.p_Sole[:, None] - np.transpose(poses.p_F, (1, 0, 2))
         return np.concatenate([w, np.cross(w, r)], axis=2).transpose(0, 2, 1)
 

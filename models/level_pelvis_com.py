@@ -144,7 +144,7 @@ class LevelPelvisCom:
         moment = np.broadcast_to(self._pelvis_moment, (n, 3)).copy()
         for side in SIDES:
             m, m_c = self._leg_moments[side]
-            moment += np.einsum("knij,kj->ni", poses[side].R_M, m_c)
+            moment += np.einsum("knij,kj->ni", poses[side].R_M, m_c, optimize=True)
             moment += np.tensordot(m, poses[side].p_F, axes=1)
         return moment / self.total_mass
 
@@ -156,10 +156,13 @@ class LevelPelvisCom:
         for side in SIDES:
             chain, pose = self.chains[side], poses[side]
             m, m_c = self._leg_moments[side]
-            m_p = np.einsum("knij,kj->kni", pose.R_M, m_c) + m[:, None, None] * pose.p_F
+            m_p = (
+                np.einsum("knij,kj->kni", pose.R_M, m_c, optimize=True)
+                + m[:, None, None] * pose.p_F
+            )
             tail = np.cumsum(m_p[::-1], axis=0)[::-1]
             tail_mass = np.cumsum(m[::-1])[::-1]
-            a = np.einsum("knij,kj->kni", pose.R_F, chain.axes)
+            a = np.einsum("knij,kj->kni", pose.R_F, chain.axes, optimize=True)
             lever = tail - tail_mass[:, None, None] * pose.p_F
             out[side] = np.transpose(np.cross(a, lever), (1, 2, 0)) / self.total_mass
         return out
@@ -179,16 +182,21 @@ class LevelPelvisCom:
             order = chain.chain_to_role
             poses = chain.poses(np.asarray(q_legs)[:, 6 * s : 6 * s + 6][:, order])
             qd = np.asarray(v_legs)[:, 6 * s : 6 * s + 6][:, order].T  # (6, N)
-            twist = np.einsum("knij,kj->kni", poses.R_F, chain.axes) * qd[..., None]
+            twist = (
+                np.einsum("knij,kj->kni", poses.R_F, chain.axes, optimize=True)
+                * qd[..., None]
+            )
             w = np.cumsum(twist, axis=0)
             # sum_j q'_j a_j x p_PMj, to subtract from w_i x p_PCi.
             offset = np.cumsum(np.cross(twist, poses.p_F), axis=0)
             m, c_M, I_M = self._legs[side]
-            p_PC = np.einsum("knij,kj->kni", poses.R_M, c_M) + poses.p_F
+            p_PC = np.einsum("knij,kj->kni", poses.R_M, c_M, optimize=True) + poses.p_F
             v_WC = v_WPelvis + np.cross(w, p_PC) - offset
-            w_M = np.einsum("knji,knj->kni", poses.R_M, w)
+            w_M = np.einsum("knji,knj->kni", poses.R_M, w, optimize=True)
             Iw = np.einsum(
-                "knij,knj->kni", poses.R_M, np.einsum("kij,knj->kni", I_M, w_M)
+                "knij,knj->kni",
+                poses.R_M,
+                np.einsum("kij,knj->kni", I_M, w_M, optimize=True),
             )
             L += np.sum(
                 Iw + m[:, None, None] * np.cross(p_WPelvis + p_PC, v_WC), axis=0
