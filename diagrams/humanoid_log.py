@@ -62,7 +62,7 @@ def columns_and_metrics(h, run, time_offset, window=None):
     (t -> bool array) selects the walking samples (``walk_metrics``); the
     rest after ``time_offset`` is standing. Without one, the whole run after
     ``time_offset`` counts as standing (a balance test)."""
-    logs, detector = run.logs, run.detector
+    logs = run.logs
     simulated, wall = run.simulated, run.wall
     t = logs["state"].sample_times()
     state = logs["state"].data().T
@@ -132,10 +132,9 @@ def columns_and_metrics(h, run, time_offset, window=None):
     after = t >= time_offset
     walking = window(t) if window is not None else np.zeros(len(t), dtype=bool)
     standing = after & ~walking
-    fell = detector.fall_time is not None
     metrics = {
-        "fell": fell,
-        "fall_time": None if not fell else float(detector.fall_time),
+        "fell": run.fall_time is not None,
+        "fall_time": run.fall_time,
         "distance_traveled_m": feet_distance(h.plant, h.robot, state),
         "zmp_inside_support_fraction": float(inside.mean()) if inside.size else 0.0,
         **zmp_tracking_metrics(zmp, zmp_ref, valid, walking, "walking"),

@@ -21,7 +21,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from zmpwalk.diagrams.humanoid_options import HumanoidLoopOptions
-from zmpwalk.diagrams.walk_result import FallDetector, simulate_recorded
+from zmpwalk.diagrams.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import RobotFigures
@@ -32,6 +32,10 @@ from zmpwalk.systems.control.stabilizer import (
 )
 from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.fall_detector import (
+    AddFallDetector,
+    QuaternionBaseTrunkPose,
+)
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 FALL_DROP = 0.2  # m, of the pelvis below its initial height (0.65 m -> 0.45 m)
@@ -62,6 +66,7 @@ class HumanoidLoop:
         zmp: the F/T sensors' ZmpFromFootWrenches (measured ZMP).
         imu: the chest IMU's ImuAttitude (estimated trunk roll and pitch).
         truth: the ContactZmp of the plant's contact results.
+        fall_detector: the FallDetector.
         stabilizer: the DecoupledStabilizer, or None when it is off.
         design: its StabilizerDesign, or None.
         desired_state: the output port the motors' desired state comes from.
@@ -72,6 +77,7 @@ class HumanoidLoop:
     zmp: object
     imu: object
     truth: object
+    fall_detector: object
     stabilizer: object
     design: object
     desired_state: object
@@ -109,6 +115,14 @@ def AddHumanoidLoop(
         imu_acceleration_port,
     )
     truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
+    fall_detector = AddFallDetector(
+        builder,
+        plant,
+        QuaternionBaseTrunkPose(robot.floating_joint.position_start()),
+        figures.X_WPelvis.translation()[2] - FALL_DROP,
+        FALL_TILT,
+        options.stabilizer_params.period,
+    )
     stabilizer = design = None
     if options.stabilizer and (options.zmp_control or options.attitude_control):
         params = options.stabilizer_params
@@ -135,7 +149,15 @@ def AddHumanoidLoop(
         builder.Connect(adder.get_output_port(), target)
         desired_state = adder.get_output_port()
     return HumanoidLoop(
-        parts, options, zmp, imu, truth, stabilizer, design, desired_state
+        parts,
+        options,
+        zmp,
+        imu,
+        truth,
+        fall_detector,
+        stabilizer,
+        design,
+        desired_state,
     )
 
 
@@ -246,27 +268,15 @@ def BuildHumanoidDiagram(
 
 @dataclasses.dataclass
 class HumanoidRun:
-    """What run_humanoid returns: the logs (name -> VectorLog), the fall
-    detector, the simulated and wall time (s) and the replay's HTML or None."""
+    """What run_humanoid returns: the logs (name -> VectorLog), when the
+    robot fell (s, or None), the simulated and wall time (s) and the
+    replay's HTML or None."""
 
     logs: dict
-    detector: FallDetector
+    fall_time: float | None
     simulated: float
     wall: float
     replay_html: str | None
-
-
-def humanoid_fall_detector(h: HumanoidDiagram) -> FallDetector:
-    pelvis = h.robot.pelvis
-
-    def trunk_pose(root_context):
-        X = pelvis.EvalPoseInWorld(h.plant.GetMyContextFromRoot(root_context))
-        z = X.rotation().matrix()[2, 2]
-        return X.translation()[2], float(np.arccos(min(1.0, max(-1.0, z))))
-
-    height = h.X_WPelvis0.translation()[2] - FALL_DROP
-    period = h.options.stabilizer_params.period
-    return FallDetector(trunk_pose, height, FALL_TILT, check_period=period)
 
 
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
@@ -277,8 +287,6 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
     SetHumanoidPosture(h.plant, plant_context, h.robot, h.q0, h.X_WPelvis0)
     simulator.Initialize()
-    detector = humanoid_fall_detector(h)
-    simulator.set_monitor(detector)
     simulated, wall, replay = simulate_recorded(
         simulator,
         h.duration,
@@ -289,7 +297,9 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
         h.options.quiet,
     )
     logs = {name: log.FindLog(context) for name, log in h.logs.items()}
-    return HumanoidRun(logs, detector, simulated, wall, replay)
+    detector = h.loop.fall_detector
+    fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    return HumanoidRun(logs, fall_time, simulated, wall, replay)
 
 
 def fell_first(metrics: dict) -> dict:

@@ -292,7 +292,7 @@ def simulate_humanoid_walk(
         window=lambda t: walking_window(h.schedule, t),
     )
     singles = [p for p in h.schedule.phases if p.kind == SINGLE]
-    fall_time = run.detector.fall_time
+    fall_time = run.fall_time
     end = fall_time if fall_time is not None else run.simulated
     metrics["steps_completed"] = int(sum(p.t_end <= end + 1e-9 for p in singles))
     metrics["steps_planned"] = len(singles)

@@ -79,10 +79,10 @@ def joint_errors(h, t, state) -> np.ndarray:
     )
 
 
-def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
+def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
-    (PlanarWalkHandles): ``logs`` name -> VectorLog, the fall detector, the
-    simulated time (s), ``times`` (wall, CPU) seconds the simulation took
+    (PlanarWalkHandles): ``logs`` name -> VectorLog, when the robot fell (s,
+    or None), the simulated time (s), ``times`` (wall, CPU) seconds the simulation took
     (the CPU time of this process, which other loads on the machine change
     less) and the replay's HTML or None."""
     t = logs["state"].sample_times()
@@ -132,7 +132,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
         **{f"joint_error_{name}": error for name, error in zip(JOINT_NAMES, errors.T)},
         "phase": [PHASE_NAMES[c] for c in phase_codes],
     }
-    fell = detector.fall_time is not None
+    fell = fall_time is not None
     end_time = float(t[-1]) if len(t) else 0.0
     singles = [p for p in h.plan.schedule.phases if p.kind == SINGLE]
     walking = walking_window(h.plan.schedule, t)
@@ -160,7 +160,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
         "stance_knee_window_s": [h.knee_window.low, h.knee_window.high],
         "stance_knee_error_rad": stance_knee_error(t, errors, h.knee_window),
         "fell": fell,
-        "fall_time": detector.fall_time,
+        "fall_time": fall_time,
         "steps_planned": len(singles),
         "steps_completed": sum(p.t_end <= end_time + 1e-9 for p in singles),
         "distance_traveled_m": feet_distance(plant, robot, state),
@@ -186,7 +186,7 @@ def planar_walk_result(scenario, h, logs, detector, simulated, times, replay):
     }
     figures = {
         "walk.png": planar_walk_figure(
-            scenario, planner, columns, h.plan.schedule, detector.fall_time
+            scenario, planner, columns, h.plan.schedule, fall_time
         )
     }
     return WalkResult(columns, metrics, figures, replay, h.options)

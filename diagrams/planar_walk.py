@@ -34,7 +34,7 @@ from zmpwalk.diagrams.planar_disturbance import (
 )
 from zmpwalk.diagrams.planar_log import planar_feet, planar_walk_result
 from zmpwalk.diagrams.replay import replay_recorder
-from zmpwalk.diagrams.walk_result import FallDetector, WalkResult, simulate_recorded
+from zmpwalk.diagrams.walk_result import WalkResult, simulate_recorded
 from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
 from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
 from zmpwalk.systems.control.joint_inertia import WalkJointInertiaRange
@@ -60,6 +60,7 @@ from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
 from zmpwalk.systems.planning.contact_schedule import ContactScheduleTrajectory
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.fall_detector import AddFallDetector
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 from zmpwalk.systems.sensors.noise import sample_offset
@@ -136,6 +137,7 @@ class PlanarWalkHandles:
     visualizer: MeshcatVisualizer | None
     options: PlanarWalkOptions
     control: JointControl
+    fall_detector: object
     nominal_inertia: np.ndarray | None = None
     knee_window: KneeWindow | None = None
 
@@ -245,6 +247,15 @@ def MakePlanarWalkDiagram(
     )
     _, zmp = AddFootWrenchZmp(builder, plant, robot, ft)
     truth = AddContactZmp(builder, plant, planar_feet(robot))
+    base = robot.floating_joint.position_start()
+    fall_detector = AddFallDetector(
+        builder,
+        plant,
+        lambda q: (q[base + 1], q[base + 2]),  # waist height, trunk pitch
+        FALL_HEIGHT,
+        FALL_TILT,
+        CONTROL_PERIOD,
+    )
 
     ports = {
         "state": plant.get_state_output_port(robot.model_instance),
@@ -287,6 +298,7 @@ def MakePlanarWalkDiagram(
         visualizer,
         options,
         control,
+        fall_detector,
         J_n,
         knee,
     )
@@ -339,8 +351,9 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
     """Simulates the walk ``h`` of ``scenario`` from the planned posture of
     t = 0, at rest, until the plan ends or the robot falls, recording the
     replay in ``meshcat`` if the options say so. Returns (the logs, name ->
-    VectorLog; the FallDetector; the simulated time, s; (the wall time, the
-    CPU time) of the simulation, s; the replay's HTML or None)."""
+    VectorLog; when the robot fell, s, or None; the simulated time, s; (the
+    wall time, the CPU time) of the simulation, s; the replay's HTML or
+    None)."""
     simulator = Simulator(h.diagram)
     context = simulator.get_mutable_context()
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
@@ -353,16 +366,6 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
             servo_context, h.pattern.joint_torques[0]
         )
     simulator.Initialize()
-    base = h.robot.floating_joint.position_start()
-
-    def trunk_pose(root_context):
-        q = h.plant.GetPositions(h.plant.GetMyContextFromRoot(root_context))
-        return q[base + 1], q[base + 2]
-
-    detector = FallDetector(
-        trunk_pose, FALL_HEIGHT, FALL_TILT, check_period=CONTROL_PERIOD
-    )
-    simulator.set_monitor(detector)
     cpu = time.process_time()
     simulated, wall, replay = simulate_recorded(
         simulator,
@@ -375,4 +378,6 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
     )
     logs = {name: log.FindLog(context) for name, log in h.logs.items()}
     cpu = time.process_time() - cpu
-    return logs, detector, simulated, (wall, cpu), replay
+    detector = h.fall_detector
+    fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    return logs, fall_time, simulated, (wall, cpu), replay

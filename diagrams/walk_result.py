@@ -12,7 +12,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator, SimulatorStatus
-from pydrake.systems.framework import EventStatus
 
 from zmpwalk.diagrams.options import OPTIONS_FILE, options_text
 from zmpwalk.diagrams.progress import ProgressLine
@@ -70,39 +69,11 @@ def com_and_velocity(plant, context):
     )
 
 
-@dataclasses.dataclass
-class FallDetector:
-    """Ends a simulation when the robot falls: the trunk below ``min_height``
-    (m) or tilted past ``max_tilt`` (rad). ``trunk_pose(context)`` gives the
-    trunk's (height, tilt) from the root context. As the simulator's
-    monitor it is called after every step but looks only every
-    ``check_period`` (s; 0: every step): a fall takes far longer than a
-    control period."""
-
-    trunk_pose: object
-    min_height: float
-    max_tilt: float
-    fall_time: float | None = None
-    check_period: float = 0.0
-    next_check: float = dataclasses.field(default=0.0, repr=False)
-
-    def __call__(self, root_context):
-        t = root_context.get_time()
-        if t < self.next_check:
-            return EventStatus.Succeeded()
-        # A millionth of a period early counts (the simulator's rounding).
-        self.next_check = t + self.check_period * (1.0 - 1e-6)
-        height, tilt = self.trunk_pose(root_context)
-        if height < self.min_height or abs(tilt) > self.max_tilt:
-            self.fall_time = t
-            return EventStatus.ReachedTermination(None, "the robot fell")
-        return EventStatus.Succeeded()
-
-
 def run_with_progress(simulator: Simulator, end_time: float, label: str, quiet=False):
     """Advances to ``end_time`` in slices, showing the simulated time, the
     wall time and an ETA on one line (``progress.ProgressLine``); stops early
-    when a monitor terminates. Returns (simulated time, wall s)."""
+    when the diagram ends the simulation (a FallDetector
+    does when the robot falls). Returns (simulated time, wall s)."""
     progress = ProgressLine(label, quiet=quiet)
     slices = np.linspace(0.0, end_time, 21)[1:]
     try:

@@ -6,14 +6,10 @@ detector's pelvis height and tilt."""
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.systems.framework import EventStatus
+from pydrake.systems.analysis import Simulator, SimulatorStatus
 
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions, MakeHumanoidBalanceDiagram
-from zmpwalk.diagrams.humanoid_loop import (
-    FALL_DROP,
-    FALL_TILT,
-    humanoid_fall_detector,
-)
+from zmpwalk.diagrams.humanoid_loop import FALL_DROP, FALL_TILT
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 
 
@@ -62,19 +58,25 @@ def test_with_stabilizer_its_correction_is_added(standing):
 )
 def test_fall_detector_reads_pelvis_height_and_tilt(standing, height, tilt, fell):
     """A pelvis FALL_DROP (m) lower than it stands (0.6488 m) or tilted
-    (about y) more than FALL_TILT (rad) is a fall: the detector ends the run
-    and keeps the time; otherwise it lets the run go on."""
+    (about y) more than FALL_TILT (rad) is a fall: the detector's first
+    check (at the start) ends the run and keeps the time; otherwise the run
+    goes on to its end."""
     h = standing
-    context = h.diagram.CreateDefaultContext()
+    simulator = Simulator(h.diagram)
+    context = simulator.get_mutable_context()
     context.SetTime(1.25)
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
     X_WPelvis = RigidTransform(RotationMatrix.MakeYRotation(tilt), [0.0, 0.0, height])
     SetHumanoidPosture(h.plant, plant_context, h.robot, h.q0, X_WPelvis)
-    detector = humanoid_fall_detector(h)
-    status = detector(context)
+    status = simulator.AdvanceTo(1.26)
+    detector = h.loop.fall_detector
+    fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    terminated = status.reason() == (
+        SimulatorStatus.ReturnReason.kReachedTerminationCondition
+    )
     if fell:
-        assert status.severity() == EventStatus.Severity.kReachedTermination
-        assert detector.fall_time == 1.25
+        assert terminated and fall_time == pytest.approx(1.25, abs=1e-12)
+        assert context.get_time() == pytest.approx(1.25, abs=1e-12)
     else:
-        assert status.severity() == EventStatus.Severity.kSucceeded
-        assert detector.fall_time is None
+        assert not terminated and fall_time is None
+        assert context.get_time() == 1.26

@@ -19,7 +19,7 @@ from zmpwalk.diagrams.planar_walk import (
     PlanarWalkOptions,
     simulate_planar_walk,
 )
-from zmpwalk.diagrams.walk_result import FallDetector, run_with_progress
+from zmpwalk.diagrams.walk_result import run_with_progress
 from zmpwalk.models.contact import LOADED_FOOT_FORCE
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE
 from zmpwalk.systems.control.joint_servo import TABLE_II_KP
@@ -236,8 +236,8 @@ def test_convolution_generator_walks_the_same_robot():
 
 
 def test_a_fall_is_detected_and_ends_the_run():
-    """Started tilted far forward the robot falls; the monitor stops the run
-    at the fall instead of simulating on."""
+    """Started tilted far forward the robot falls; the diagram's fall
+    detector stops the run at the fall instead of simulating on."""
     scenario = load_scenario("shibuya-table4-stop")
     h = MakePlanarWalkDiagram(scenario)
     assert h.diagram.HasOutputPort("zmp_measured")  # exported by name
@@ -251,16 +251,12 @@ def test_a_fall_is_detected_and_ends_the_run():
     q[base + 1] += 0.05
     h.plant.SetPositions(plant_context, q)
 
-    def trunk(root):
-        q = h.plant.GetPositions(h.plant.GetMyContextFromRoot(root))
-        return q[base + 1], q[base + 2]
-
-    detector = FallDetector(trunk, FALL_HEIGHT, FALL_TILT)
-    simulator.set_monitor(detector)
     simulated, _ = run_with_progress(simulator, 5.0, "fall", quiet=True)
-    assert detector.fall_time is not None and simulated < 3.0
-    height, tilt = trunk(context)
-    assert height < FALL_HEIGHT or abs(tilt) > FALL_TILT
+    detector = h.fall_detector
+    fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    assert fall_time == simulated and simulated < 3.0
+    q = h.plant.GetPositions(plant_context)
+    assert q[base + 1] < FALL_HEIGHT or abs(q[base + 2]) > FALL_TILT
 
 
 def test_walk_bad_input_is_one_line(tmp_path, capsys):

@@ -1,6 +1,6 @@
 """Sensors: the ankle F/T sensors and the ZMP they measure, the ZMP from the
-plant's contact results, the chest IMU's noise and the attitude filter, and
-their helpers (seeded noise, cached outputs)."""
+plant's contact results, the chest IMU's noise and the attitude filter, the
+fall detector, and their helpers (seeded noise, cached outputs)."""
 
 from zmpwalk.systems.sensors.attitude_estimator import (
     AddImuAttitudeEstimator,
@@ -13,6 +13,11 @@ from zmpwalk.systems.sensors.contact_zmp import (
     CONTACT_ZMP_MIN_FORCE,
     AddContactZmp,
     ContactZmp,
+)
+from zmpwalk.systems.sensors.fall_detector import (
+    AddFallDetector,
+    FallDetector,
+    QuaternionBaseTrunkPose,
 )
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor, FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import (
@@ -30,6 +35,7 @@ from zmpwalk.systems.sensors.noise import CounterGaussian, DeclareGaussianScratc
 __all__ = [
     "CONTACT_ZMP_MIN_FORCE",
     "AddContactZmp",
+    "AddFallDetector",
     "AddFootWrenchZmp",
     "AddImuAttitudeEstimator",
     "AttitudeEstimator",
@@ -38,11 +44,13 @@ __all__ = [
     "CounterGaussian",
     "DeclareCachedVectorOutputs",
     "DeclareGaussianScratch",
+    "FallDetector",
     "FootWrenchSensor",
     "FootWrenchSensorParams",
     "ImuAttitude",
     "ImuNoise",
     "ImuNoiseParams",
+    "QuaternionBaseTrunkPose",
     "TypicalMemsImuNoise",
     "ZmpFromFootWrenches",
     "ZmpFromFootWrenchesParams",
