@@ -14,6 +14,7 @@ from zmpwalk.diagrams.walk_metrics import (
     support_margin_metrics,
     zmp_tracking_metrics,
 )
+from zmpwalk.diagrams.humanoid_loop import true_zmp
 from zmpwalk.diagrams.walk_result import com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, convex_hull, support_margin
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
@@ -72,7 +73,7 @@ def columns_and_metrics(h, run, time_offset, window=None):
     zmp = logs["zmp_measured"].data().T
     valid = logs["zmp_valid"].data()[0] > 0.5
     forces = logs["foot_normal_forces"].data().T
-    zmp_true = logs["zmp_true"].data().T
+    zmp_true = true_zmp(h, logs)
     attitude = logs["attitude"].data().T
     if "schedule" in logs:
         codes = ContactScheduleVector(logs["schedule"].data()).phase.astype(int)

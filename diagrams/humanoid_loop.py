@@ -3,7 +3,8 @@ plant, and how they run.
 
 The plant carries the model error (``com_offset``, ``payload``); the sensors
 are the ankle F/T sensors -> measured ZMP, the chest IMU -> trunk attitude,
-and the ZMP of the contact results as ground truth; Kaynov's stabilizer adds
+and, as ground truth, the ZMP of the plant's contact forces (logged, and
+computed after the run: ``true_zmp``); Kaynov's stabilizer adds
 its corrections to the joint references of the job's pattern
 (``joint_reference_adder``) before the plant's PD motors. The fall detector
 ends a run when the pelvis drops or the trunk tips over.
@@ -31,7 +32,7 @@ from zmpwalk.systems.control.stabilizer import (
     DesignDecoupledStabilizer,
 )
 from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
-from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.contact_zmp import ZmpFromBaseContactWrench
 from zmpwalk.systems.sensors.fall_detector import (
     AddFallDetector,
     QuaternionBaseTrunkPose,
@@ -65,7 +66,6 @@ class HumanoidLoop:
         options: the options as run (``options_as_run``).
         zmp: the F/T sensors' ZmpFromFootWrenches (measured ZMP).
         imu: the chest IMU's ImuAttitude (estimated trunk roll and pitch).
-        truth: the ContactZmp of the plant's contact results.
         fall_detector: the FallDetector.
         stabilizer: the DecoupledStabilizer, or None when it is off.
         design: its StabilizerDesign, or None.
@@ -76,7 +76,6 @@ class HumanoidLoop:
     options: HumanoidLoopOptions
     zmp: object
     imu: object
-    truth: object
     fall_detector: object
     stabilizer: object
     design: object
@@ -114,7 +113,6 @@ def AddHumanoidLoop(
         options.attitude_estimator,
         imu_acceleration_port,
     )
-    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
     fall_detector = AddFallDetector(
         builder,
         plant,
@@ -153,7 +151,6 @@ def AddHumanoidLoop(
         options,
         zmp,
         imu,
-        truth,
         fall_detector,
         stabilizer,
         design,
@@ -189,7 +186,9 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
         "zmp_measured": zmp.get_zmp_measured_output_port(),
         "zmp_valid": zmp.get_zmp_valid_output_port(),
         "foot_normal_forces": zmp.get_foot_normal_forces_output_port(),
-        "zmp_true": loop.truth.get_zmp_output_port(),
+        "contact_forces": plant.get_generalized_contact_forces_output_port(
+            loop.parts.robot.model_instance
+        ),
         "attitude": attitude,
         "zmp_ref": zmp_ref_port,
         **extra,
@@ -277,6 +276,26 @@ class HumanoidRun:
     simulated: float
     wall: float
     replay_html: str | None
+
+
+def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
+    """The ground-truth ZMP (n, 2), m, at each row of the logs (name ->
+    VectorLog) of ``h``'s run: ``contact_zmp.ZmpFromBaseContactWrench`` of
+    the contact wrench on the pelvis's floating joint, moment about where
+    the pelvis was when the plant computed it."""
+    plant, joint = h.plant, h.robot.floating_joint
+    rows = plant.GetVelocitiesFromArray(
+        h.robot.model_instance, np.arange(plant.num_velocities(), dtype=float)
+    ).astype(int)
+    i = list(rows).index(joint.velocity_start())
+    wrench = logs["contact_forces"].data()[i : i + 6].T
+    state = logs["state"].data()
+    q, v = joint.position_start() + 4, plant.num_positions() + joint.velocity_start()
+    p_WPelvis = state[q : q + 3].T
+    if h.options.plant.use_sampled_output_ports:
+        # The forces of the last step, taken at the posture it started from.
+        p_WPelvis = p_WPelvis - h.options.plant.time_step * state[v + 3 : v + 6].T
+    return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:

@@ -1,6 +1,7 @@
 """Tests of the ZMP from the plant's contact results
 (zmpwalk.systems.sensors.contact_zmp): statics of planar10 standing and on one
-foot, a hydroelastic box, no contact."""
+foot, a hydroelastic box, no contact; the same ZMP from the floating
+base's generalized contact forces."""
 
 import numpy as np
 import pytest
@@ -24,7 +25,11 @@ from pydrake.multibody.plant import (
 from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
+from pydrake.systems.primitives import (
+    ConstantValueSource,
+    ConstantVectorSource,
+    LogVectorOutput,
+)
 
 from zmpwalk.models import planar10
 from zmpwalk.models.contact import (
@@ -38,7 +43,14 @@ from zmpwalk.models.planar10 import (
     leg_ik,
     standing_posture,
 )
-from zmpwalk.systems.sensors.contact_zmp import AddContactZmp, ContactZmp
+from zmpwalk.models.humanoid import MakeHumanoidPlant
+from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
+from zmpwalk.models.robot_file import SIDES
+from zmpwalk.systems.sensors.contact_zmp import (
+    AddContactZmp,
+    ContactZmp,
+    ZmpFromBaseContactWrench,
+)
 
 X_LEFT, X_RIGHT = -0.05, 0.05
 
@@ -235,3 +247,52 @@ def test_hydroelastic_box_statics(push, ground_height):
     assert out["valid"] == 1.0
     assert out["force"] == pytest.approx(mass * GRAVITY, rel=1e-3)
     assert out["feet"][0] == pytest.approx(out["force"], abs=1e-9)
+
+
+def test_base_contact_wrench_zmp_is_the_contact_results_zmp():
+    """The humanoid dropped onto its feet in its walking posture under a
+    40 N forward push on the trunk (it lands, sways and leans): at every
+    1 ms step the ZMP from the pelvis's six generalized contact forces, with
+    the moment taken where the pelvis was when the step started (p - h v),
+    is the contact results' ZMP to 1e-9 m; taken at the logged pelvis
+    position it is off by more than 1e-5 m while the pelvis moves."""
+    h = 1e-3
+    q, X_WPelvis = walking_posture("humanoid")
+    parts = MakeHumanoidPlant("humanoid", time_step=h)
+    builder, plant, robot = parts.builder, parts.plant, parts.robot
+    hold = builder.AddSystem(ConstantVectorSource(np.concatenate([q, 0 * q])))
+    builder.Connect(
+        hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
+    )
+    push = ExternallyAppliedSpatialForce()
+    push.body_index = robot.trunk.index()
+    push.F_Bq_W = SpatialForce([0, 0, 0], [40.0, 0.0, 0.0])
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make([push])))
+    builder.Connect(
+        source.get_output_port(), plant.get_applied_spatial_force_input_port()
+    )
+    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
+    ports = (
+        truth.get_zmp_output_port(),
+        truth.get_zmp_valid_output_port(),
+        plant.get_generalized_contact_forces_output_port(robot.model_instance),
+        plant.get_state_output_port(),
+    )
+    loggers = [LogVectorOutput(port, builder, h) for port in ports]
+    simulator = Simulator(builder.Build())
+    root = simulator.get_mutable_context()
+    SetHumanoidPosture(
+        plant, plant.GetMyMutableContextFromRoot(root), robot, q, X_WPelvis
+    )
+    simulator.AdvanceTo(0.6)
+    zmp, valid, forces, state = (log.FindLog(root).data().T for log in loggers)
+    joint = robot.floating_joint
+    assert joint.velocity_start() == 0 and joint.position_start() == 0
+    p, v = state[:, 4:7], state[:, plant.num_positions() + 3 :][:, :3]
+    ours, ours_valid = ZmpFromBaseContactWrench(forces[:, :6], p - h * v)
+    np.testing.assert_array_equal(ours_valid, valid[:, 0] == 1.0)
+    assert valid[:, 0].mean() > 0.95
+    np.testing.assert_allclose(ours, zmp, rtol=0, atol=1e-9)
+    assert np.max(np.linalg.norm(v, axis=1)) > 0.01  # the pelvis moved
+    unshifted, _ = ZmpFromBaseContactWrench(forces[:, :6], p)
+    assert np.max(np.abs(unshifted - zmp)) > 1e-5

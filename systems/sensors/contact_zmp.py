@@ -13,6 +13,17 @@ is the world. A hydroelastic contact's ``F_Ac_W()`` is the spatial force on
 the body of geometry M at the surface centroid, flipped when M belongs to the
 world; which side is the robot is read from the geometry ids, not from the
 sign of the force.
+
+``ZmpFromBaseContactWrench`` gets the same ZMP with no Python in the
+simulation, from the log of the plant's generalized contact forces. For a
+robot on a floating base B (a QuaternionFloatingJoint, velocities
+[w_WB_W; v_WBo_W]) the six of the base are the wrench of all its contacts
+[tau_Bo_W; f_W], moment about Bo, whatever contact model made them; the
+moment about O is N = tau_Bo + (p_WBo - p_WO) x f. A discrete plant's
+sampled output ports hold the forces of its last step, taken at the
+configuration that step started from, where the base was at p_WBo - h v_WBo
+(its update is q_n = q_(n-1) + h v_n, exact for the base's translation):
+with that point the moment matches the contact results' to 1e-14 N m.
 """
 
 import numpy as np
@@ -178,6 +189,24 @@ class ContactZmp(LeafSystem):
             result.zmp[0], result.zmp[1], result.valid[0] = -N_y / f_z, N_x / f_z, 1.0
         else:
             result.zmp[0], result.zmp[1], result.valid[0] = 0.0, 0.0, 0.0
+
+
+def ZmpFromBaseContactWrench(
+    wrench, p_WBo, min_force=CONTACT_ZMP_MIN_FORCE, ground_height=GROUND_HEIGHT
+):
+    """ContactZmp's zmp and zmp_valid (module docstring) of samples of the
+    contact wrench on a floating robot (n, 6): [tau_Bo_W (N m); f_W (N)],
+    moment about its base's origin Bo at ``p_WBo`` (n, 3), m. Returns
+    (zmp (n, 2) m, valid (n,) bool); zmp is [0, 0] where not valid."""
+    wrench, p_WBo = np.atleast_2d(wrench), np.atleast_2d(p_WBo)
+    f = wrench[:, 3:]
+    r = p_WBo - [0.0, 0.0, ground_height]
+    N = wrench[:, :3] + np.cross(r, f)
+    valid = f[:, 2] > min_force
+    f_z = np.where(valid, f[:, 2], 1.0)
+    zmp = np.stack([-N[:, 1] / f_z, N[:, 0] / f_z], axis=1)
+    zmp[~valid] = 0.0
+    return zmp, valid
 
 
 def AddContactZmp(builder, plant, feet, min_force=CONTACT_ZMP_MIN_FORCE):

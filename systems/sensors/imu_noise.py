@@ -17,6 +17,7 @@ output period (``noise.white_noise_std``).
 """
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -122,7 +123,6 @@ class ImuNoise(LeafSystem):
             + [white_noise_std(p.accel_noise_density, h)] * 3
             + [walk_std] * 3
         )
-        self._noise = np.zeros(6)  # scratch: the internal samples' noise sum
         self._accel_bias = np.array(p.accel_bias, dtype=float)
         self._limits = (p.gyro_limit, p.accel_limit)
         self._has_noise = bool(np.any(self._stds > 0.0))
@@ -184,22 +184,15 @@ class ImuNoise(LeafSystem):
         accel += self._accel_bias
         if self._has_noise:
             # The internal samples j of the steps covered, each with its own
-            # bias; their mean noise and bias are added to the means.
-            gaussian, noise, stds = (
-                self._gaussian.Eval(context),
-                self._noise,
-                self._stds,
-            )
+            # bias b_j = b_first + the walk's increments before j; their mean
+            # noise and bias are added to the means (one product:
+            # ``_mean_weights``).
             first, end = round(last_covered / h), round(covered / h)
-            noise[:] = 0.0
-            for j in range(first, end):
-                n = stds * gaussian.draw(j)
-                noise[:3] += bias
-                noise += n[:6]
-                bias += n[6:]
-            noise /= end - first
-            gyro += noise[:3]
-            accel += noise[3:]
+            normals = self._gaussian.Eval(context).draw_range(first, end)
+            white, walk, total = (_mean_weights(end - first) @ normals) * self._stds
+            gyro += bias + white[:3] + walk[6:]
+            accel += white[3:6]
+            bias += total[6:]
         else:
             gyro += bias
         # np.minimum/maximum: np.clip costs several us on 3 entries.
@@ -208,6 +201,15 @@ class ImuNoise(LeafSystem):
         np.maximum(gyro, -gyro_limit, out=gyro)
         np.minimum(accel, accel_limit, out=accel)
         np.maximum(accel, -accel_limit, out=accel)
+
+
+@functools.cache
+def _mean_weights(m):
+    """(3, m) weights of m internal samples n_j: row 0 their mean, row 1 the
+    mean over j of the sum of n_i for i < j (a random walk's mean over the
+    samples, from its value at the first), row 2 their sum."""
+    j = np.arange(m)
+    return np.stack([np.full(m, 1.0 / m), (m - 1 - j) / m, np.ones(m)])
 
 
 def AddImuNoise(builder, angular_velocity_port, specific_force_port, params=None):
