@@ -9,12 +9,12 @@ the signed distance of the measured ZMP to it.
 import numpy as np
 from pydrake.math import RollPitchYaw
 
+from zmpwalk.diagrams.humanoid_loop import true_zmp
 from zmpwalk.diagrams.walk_metrics import (
     feet_distance,
     support_margin_metrics,
     zmp_tracking_metrics,
 )
-from zmpwalk.diagrams.humanoid_loop import true_zmp
 from zmpwalk.diagrams.walk_result import com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, convex_hull, support_margin
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture

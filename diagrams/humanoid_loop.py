@@ -26,7 +26,6 @@ from zmpwalk.diagrams.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import RobotFigures
-from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.control.stabilizer import (
     DecoupledStabilizer,
     DesignDecoupledStabilizer,

@@ -37,14 +37,14 @@ from zmpwalk.models.contact import (
     LOADED_FOOT_FORCE,
     point_contact_scene_graph_config,
 )
+from zmpwalk.models.humanoid import MakeHumanoidPlant
+from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
 from zmpwalk.models.planar10 import (
     MakePlanar10Plant,
     SetPlanar10Posture,
     leg_ik,
     standing_posture,
 )
-from zmpwalk.models.humanoid import MakeHumanoidPlant
-from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.sensors.contact_zmp import (
     AddContactZmp,

@@ -60,45 +60,32 @@ class SampleIndex:
 class CounterGaussian:
     """Standard normal vectors as a pure function of (seed, stream, sample index).
 
-    Samples come in blocks of BLOCK: block b is drawn whole from Philox keyed
-    by (seed, stream) from counter (0, b, 0, 0), so sample k is the same
-    whatever the order of calls, contexts or systems, and nothing needs
-    carrying from one step to the next; a run draws a block once per BLOCK
-    samples, vectorised, instead of a generator call per sample. An instance
-    is scratch (it keeps the last block drawn); systems keep theirs in a
-    cache entry (`DeclareGaussianScratch`).
+    Philox keyed by (seed, stream) is set to counter (0, index, 0, 0) before
+    each draw, so sample k is the same whatever the order of calls, contexts or
+    systems, and nothing needs carrying from one step to the next. An instance
+    is scratch (its generator state is overwritten on every draw); systems keep
+    theirs in a cache entry (`DeclareGaussianScratch`).
     """
-
-    BLOCK = 1024
 
     def __init__(self, seed, stream, size):
         self.size = size
-        self._key = [int(seed), int(stream)]
-        self._block = -1
-        self._table = None
-
-    def _rows(self, block):
-        if block != self._block:
-            bits = np.random.Philox(key=self._key, counter=[0, block, 0, 0])
-            self._table = np.random.Generator(bits).standard_normal(
-                (self.BLOCK, self.size)
-            )
-            self._block = block
-        return self._table
+        self._bit_generator = np.random.Philox(key=[int(seed), int(stream)])
+        self._generator = np.random.Generator(self._bit_generator)
+        self._state = self._bit_generator.state
+        self._counter = self._state["state"]["counter"]
 
     def draw(self, index):
-        """The `size` standard normals of sample `index` (a non-negative
-        int), read-only (a view of the block)."""
-        block, row = divmod(index, self.BLOCK)
-        return self._rows(block)[row]
+        """The `size` standard normals of sample `index` (a non-negative int)."""
+        self._counter[:] = (0, index, 0, 0)
+        self._state["buffer_pos"] = 4  # empty buffer: start at the counter
+        self._state["has_uint32"] = 0
+        self._bit_generator.state = self._state
+        return self._generator.standard_normal(self.size)
 
     def draw_range(self, first, end):
-        """The samples first, ..., end - 1 as rows of an (end - first, size)
-        array (read-only when in one block)."""
-        block, row = divmod(first, self.BLOCK)
-        if end - first <= self.BLOCK - row:
-            return self._rows(block)[row : row + end - first]
-        return np.vstack([self.draw(k) for k in range(first, end)])
+        """The samples first, ..., end - 1 (end > first) as the rows of an
+        (end - first, size) array."""
+        return np.array([self.draw(k) for k in range(first, end)])
 
 
 def DeclareGaussianScratch(system, seed, stream, size):
