@@ -9,6 +9,7 @@ the signed distance of the measured ZMP to it.
 import numpy as np
 from pydrake.math import RollPitchYaw
 
+from zmpwalk.diagrams.humanoid_loop import true_zmp
 from zmpwalk.diagrams.walk_metrics import (
     feet_distance,
     support_margin_metrics,
@@ -62,7 +63,7 @@ def columns_and_metrics(h, run, time_offset, window=None):
     (t -> bool array) selects the walking samples (``walk_metrics``); the
     rest after ``time_offset`` is standing. Without one, the whole run after
     ``time_offset`` counts as standing (a balance test)."""
-    logs, detector = run.logs, run.detector
+    logs = run.logs
     simulated, wall = run.simulated, run.wall
     t = logs["state"].sample_times()
     state = logs["state"].data().T
@@ -72,7 +73,7 @@ def columns_and_metrics(h, run, time_offset, window=None):
     zmp = logs["zmp_measured"].data().T
     valid = logs["zmp_valid"].data()[0] > 0.5
     forces = logs["foot_normal_forces"].data().T
-    zmp_true = logs["zmp_true"].data().T
+    zmp_true = true_zmp(h, logs)
     attitude = logs["attitude"].data().T
     if "schedule" in logs:
         codes = ContactScheduleVector(logs["schedule"].data()).phase.astype(int)
@@ -129,10 +130,9 @@ def columns_and_metrics(h, run, time_offset, window=None):
     after = t >= time_offset
     walking = window(t) if window is not None else np.zeros(len(t), dtype=bool)
     standing = after & ~walking
-    fell = detector.fall_time is not None
     metrics = {
-        "fell": fell,
-        "fall_time": None if not fell else float(detector.fall_time),
+        "fell": run.fall_time is not None,
+        "fall_time": run.fall_time,
         "distance_traveled_m": feet_distance(h.plant, h.robot, state),
         "zmp_inside_support_fraction": float(inside.mean()) if inside.size else 0.0,
         **zmp_tracking_metrics(zmp, zmp_ref, valid, walking, "walking"),

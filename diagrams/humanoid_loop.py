@@ -3,7 +3,8 @@ plant, and how they run.
 
 The plant carries the model error (``com_offset``, ``payload``); the sensors
 are the ankle F/T sensors -> measured ZMP, the chest IMU -> trunk attitude,
-and the ZMP of the contact results as ground truth; Kaynov's stabilizer adds
+and, as ground truth, the ZMP of the plant's contact forces (logged, and
+computed after the run: ``true_zmp``); Kaynov's stabilizer adds
 its corrections to the joint references of the job's pattern
 (``joint_reference_adder``) before the plant's PD motors. The fall detector
 ends a run when the pelvis drops or the trunk tips over.
@@ -21,17 +22,20 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from zmpwalk.diagrams.humanoid_options import HumanoidLoopOptions
-from zmpwalk.diagrams.walk_result import FallDetector, simulate_recorded
+from zmpwalk.diagrams.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import RobotFigures
-from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.control.stabilizer import (
     DecoupledStabilizer,
     DesignDecoupledStabilizer,
 )
 from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
-from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
+from zmpwalk.systems.sensors.contact_zmp import ZmpFromBaseContactWrench
+from zmpwalk.systems.sensors.fall_detector import (
+    AddFallDetector,
+    QuaternionBaseTrunkPose,
+)
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 FALL_DROP = 0.2  # m, of the pelvis below its initial height (0.65 m -> 0.45 m)
@@ -61,7 +65,7 @@ class HumanoidLoop:
         options: the options as run (``options_as_run``).
         zmp: the F/T sensors' ZmpFromFootWrenches (measured ZMP).
         imu: the chest IMU's ImuAttitude (estimated trunk roll and pitch).
-        truth: the ContactZmp of the plant's contact results.
+        fall_detector: the FallDetector.
         stabilizer: the DecoupledStabilizer, or None when it is off.
         design: its StabilizerDesign, or None.
         desired_state: the output port the motors' desired state comes from.
@@ -71,7 +75,7 @@ class HumanoidLoop:
     options: HumanoidLoopOptions
     zmp: object
     imu: object
-    truth: object
+    fall_detector: object
     stabilizer: object
     design: object
     desired_state: object
@@ -108,7 +112,14 @@ def AddHumanoidLoop(
         options.attitude_estimator,
         imu_acceleration_port,
     )
-    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
+    fall_detector = AddFallDetector(
+        builder,
+        plant,
+        QuaternionBaseTrunkPose(robot.floating_joint.position_start()),
+        figures.X_WPelvis.translation()[2] - FALL_DROP,
+        FALL_TILT,
+        options.stabilizer_params.period,
+    )
     stabilizer = design = None
     if options.stabilizer and (options.zmp_control or options.attitude_control):
         params = options.stabilizer_params
@@ -135,7 +146,14 @@ def AddHumanoidLoop(
         builder.Connect(adder.get_output_port(), target)
         desired_state = adder.get_output_port()
     return HumanoidLoop(
-        parts, options, zmp, imu, truth, stabilizer, design, desired_state
+        parts,
+        options,
+        zmp,
+        imu,
+        fall_detector,
+        stabilizer,
+        design,
+        desired_state,
     )
 
 
@@ -167,7 +185,9 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
         "zmp_measured": zmp.get_zmp_measured_output_port(),
         "zmp_valid": zmp.get_zmp_valid_output_port(),
         "foot_normal_forces": zmp.get_foot_normal_forces_output_port(),
-        "zmp_true": loop.truth.get_zmp_output_port(),
+        "contact_forces": plant.get_generalized_contact_forces_output_port(
+            loop.parts.robot.model_instance
+        ),
         "attitude": attitude,
         "zmp_ref": zmp_ref_port,
         **extra,
@@ -246,27 +266,35 @@ def BuildHumanoidDiagram(
 
 @dataclasses.dataclass
 class HumanoidRun:
-    """What run_humanoid returns: the logs (name -> VectorLog), the fall
-    detector, the simulated and wall time (s) and the replay's HTML or None."""
+    """What run_humanoid returns: the logs (name -> VectorLog), when the
+    robot fell (s, or None), the simulated and wall time (s) and the
+    replay's HTML or None."""
 
     logs: dict
-    detector: FallDetector
+    fall_time: float | None
     simulated: float
     wall: float
     replay_html: str | None
 
 
-def humanoid_fall_detector(h: HumanoidDiagram) -> FallDetector:
-    pelvis = h.robot.pelvis
-
-    def trunk_pose(root_context):
-        X = pelvis.EvalPoseInWorld(h.plant.GetMyContextFromRoot(root_context))
-        z = X.rotation().matrix()[2, 2]
-        return X.translation()[2], float(np.arccos(min(1.0, max(-1.0, z))))
-
-    height = h.X_WPelvis0.translation()[2] - FALL_DROP
-    period = h.options.stabilizer_params.period
-    return FallDetector(trunk_pose, height, FALL_TILT, check_period=period)
+def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
+    """The ground-truth ZMP (n, 2), m, at each row of the logs (name ->
+    VectorLog) of ``h``'s run: ``contact_zmp.ZmpFromBaseContactWrench`` of
+    the contact wrench on the pelvis's floating joint, moment about where
+    the pelvis was when the plant computed it."""
+    plant, joint = h.plant, h.robot.floating_joint
+    rows = plant.GetVelocitiesFromArray(
+        h.robot.model_instance, np.arange(plant.num_velocities(), dtype=float)
+    ).astype(int)
+    i = list(rows).index(joint.velocity_start())
+    wrench = logs["contact_forces"].data()[i : i + 6].T
+    state = logs["state"].data()
+    q, v = joint.position_start() + 4, plant.num_positions() + joint.velocity_start()
+    p_WPelvis = state[q : q + 3].T
+    if h.options.plant.use_sampled_output_ports:
+        # The forces of the last step, taken at the posture it started from.
+        p_WPelvis = p_WPelvis - h.options.plant.time_step * state[v + 3 : v + 6].T
+    return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
@@ -277,8 +305,6 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
     plant_context = h.plant.GetMyMutableContextFromRoot(context)
     SetHumanoidPosture(h.plant, plant_context, h.robot, h.q0, h.X_WPelvis0)
     simulator.Initialize()
-    detector = humanoid_fall_detector(h)
-    simulator.set_monitor(detector)
     simulated, wall, replay = simulate_recorded(
         simulator,
         h.duration,
@@ -289,7 +315,9 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
         h.options.quiet,
     )
     logs = {name: log.FindLog(context) for name, log in h.logs.items()}
-    return HumanoidRun(logs, detector, simulated, wall, replay)
+    detector = h.loop.fall_detector
+    fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    return HumanoidRun(logs, fall_time, simulated, wall, replay)
 
 
 def fell_first(metrics: dict) -> dict:

@@ -29,6 +29,13 @@ def test_counter_gaussian_is_a_seeded_pure_function():
     assert abs(lag1) < 0.05
 
 
+def test_draw_range_is_the_samples_stacked():
+    """draw_range(first, end) is draw(first), ..., draw(end - 1) stacked."""
+    a, b = CounterGaussian(3, 2, 9), CounterGaussian(3, 2, 9)
+    expected = np.array([b.draw(k) for k in range(10, 15)])
+    np.testing.assert_array_equal(a.draw_range(10, 15), expected)
+
+
 def test_white_noise_variance_scales_with_one_over_the_period():
     """white_noise_std(n, T) = n / sqrt(2 T) (the Nyquist bandwidth 1 / (2 T)),
     white_noise_density inverts it (1e-12), and the closed form's

@@ -82,6 +82,11 @@ class CounterGaussian:
         self._bit_generator.state = self._state
         return self._generator.standard_normal(self.size)
 
+    def draw_range(self, first, end):
+        """The samples first, ..., end - 1 (end > first) as the rows of an
+        (end - first, size) array."""
+        return np.array([self.draw(k) for k in range(first, end)])
+
 
 def DeclareGaussianScratch(system, seed, stream, size):
     """A cache entry holding `system`'s CounterGaussian (one per context)."""
