@@ -167,14 +167,18 @@ def support_margins(points, vertices, used=None) -> np.ndarray:
     used = np.ones((n, k), dtype=bool) if used is None else np.asarray(used, bool)
     i, j = np.nonzero(~np.eye(k, dtype=bool))
     a, edge = V[:, i], V[:, j] - V[:, i]
-    rel = V[:, None, :, :] - a[:, :, None, :]
-    cross = edge[..., None, 0] * rel[..., 1] - edge[..., None, 1] * rel[..., 0]
+    # edge x (V - a), expanded (no (N, pairs, K, 2) difference); the pair's
+    # own ends count as on the line.
+    ex, ey = edge[..., 0, None], edge[..., 1, None]
+    cross = ex * V[:, None, :, 1] - ey * V[:, None, :, 0]
+    cross -= ex * a[..., 1, None] - ey * a[..., 0, None]
+    ends = (np.arange(k) == i[:, None]) | (np.arange(k) == j[:, None])
     length = np.sqrt(np.sum(edge * edge, axis=2))
     is_edge = (
         used[:, i]
         & used[:, j]
         & (length > 0.0)
-        & np.all((cross >= 0.0) | ~used[:, None, :], axis=2)
+        & np.all((cross >= 0.0) | ~used[:, None, :] | ends, axis=2)
     )
     length = np.where(is_edge, length, 1.0)
     # Inward normals of the counter-clockwise edges.
