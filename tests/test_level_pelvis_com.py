@@ -16,13 +16,11 @@ def renamed(tmp_path_factory):
     return write_renamed_robot(tmp_path_factory.mktemp("renamed"))
 
 
-@pytest.mark.parametrize("robot", ["humanoid", "jvrc1", "renamed"])
-def test_matches_drakes_com_per_sample(robot, renamed):
-    """For 200 random leg angles (+-0.5 rad about the bent-knee guess) and
-    level pelvis positions (+-1 m), with the ankle bushings held deflected
-    (0.05 and -0.03 rad: joints other than the legs' at fixed angles), the
-    batched CoM equals Drake's CoM of the same positions to 1e-12 m."""
-    robot = renamed if robot == "renamed" else robot
+def _model(robot, seed, n):
+    """The kinematic humanoid with its ankle bushings held deflected (0.05
+    and -0.03 rad: joints other than the legs' at fixed angles), its
+    LevelPelvisCom, a context, those positions, and n random leg angles
+    (+-0.5 rad about the bent-knee guess) and pelvis positions (+-1 m)."""
     plant, handles = MakeKinematicHumanoid(robot)
     chains = {s: LegChain(plant, handles, s) for s in SIDES}
     context = plant.CreateDefaultContext()
@@ -32,11 +30,20 @@ def test_matches_drakes_com_per_sample(robot, renamed):
         roll.set_angle(context, -0.03)
     positions = plant.GetPositions(context)
     com = LevelPelvisCom(plant, handles, chains, positions)
-    rng = np.random.default_rng(11)
-    n = 200
+    rng = np.random.default_rng(seed)
     guess = np.concatenate([chains[s].default_guess() for s in SIDES])
     q_legs = guess + rng.uniform(-0.5, 0.5, (n, 12))
     p_WPelvis = rng.uniform(-1.0, 1.0, (n, 3))
+    return plant, handles, com, context, positions, rng, q_legs, p_WPelvis
+
+
+@pytest.mark.parametrize("robot", ["humanoid", "jvrc1", "renamed"])
+def test_matches_drakes_com_per_sample(robot, renamed):
+    """For 200 random leg angles and level pelvis positions (``_model``),
+    the batched CoM equals Drake's CoM of the same positions to 1e-12 m."""
+    robot = renamed if robot == "renamed" else robot
+    n = 200
+    plant, handles, com, context, positions, _, q_legs, p_WPelvis = _model(robot, 11, n)
     expected = np.empty((n, 3))
     start = handles.floating_joint.position_start()
     legs = [j.position_start() for j in handles.leg_joints]
@@ -52,22 +59,16 @@ def test_matches_drakes_com_per_sample(robot, renamed):
 
 @pytest.mark.parametrize("robot", ["humanoid", "jvrc1", "renamed"])
 def test_momentum_matches_drakes_per_sample(robot, renamed):
-    """For 100 random leg angles and rates (+-0.5 rad, N(0, 1) rad/s) and a
-    level pelvis moving at N(0, 1) m/s, the batched spatial momentum about
-    the world origin equals Drake's CalcSpatialMomentumInWorldAboutPoint to
-    1e-12 relative to its largest entry."""
+    """For 100 random leg angles and level pelvis positions (``_model``),
+    leg rates N(0, 1) rad/s and pelvis velocities N(0, 1) m/s, the batched
+    spatial momentum about the world origin equals Drake's
+    CalcSpatialMomentumInWorldAboutPoint to 1e-12 of its largest entry."""
     robot = renamed if robot == "renamed" else robot
-    plant, handles = MakeKinematicHumanoid(robot)
-    chains = {s: LegChain(plant, handles, s) for s in SIDES}
-    context = plant.CreateDefaultContext()
-    positions = plant.GetPositions(context)
-    com = LevelPelvisCom(plant, handles, chains, positions)
-    rng = np.random.default_rng(12)
     n = 100
-    guess = np.concatenate([chains[s].default_guess() for s in SIDES])
-    q_legs = guess + rng.uniform(-0.5, 0.5, (n, 12))
+    plant, handles, com, context, positions, rng, q_legs, p_WPelvis = _model(
+        robot, 12, n
+    )
     v_legs = rng.normal(size=(n, 12))
-    p_WPelvis = rng.uniform(-1.0, 1.0, (n, 3))
     v_WPelvis = rng.normal(size=(n, 3))
     floating = handles.floating_joint
     expected = np.empty((n, 6))
