@@ -118,7 +118,6 @@ def AddHumanoidLoop(
         QuaternionBaseTrunkPose(robot.floating_joint.position_start()),
         figures.X_WPelvis.translation()[2] - FALL_DROP,
         FALL_TILT,
-        options.stabilizer_params.period,
     )
     stabilizer = design = None
     if options.stabilizer and (options.zmp_control or options.attitude_control):

@@ -254,7 +254,6 @@ def MakePlanarWalkDiagram(
         lambda q: (q[base + 1], q[base + 2]),  # waist height, trunk pitch
         FALL_HEIGHT,
         FALL_TILT,
-        CONTROL_PERIOD,
     )
 
     ports = {

@@ -1,16 +1,21 @@
 """The fall detector: ends a simulation when the robot falls.
 
-A fall takes far longer than a control period, so the trunk is checked once
-a period, from the plant's state vector (no body poses copied into Python),
-and a fall ends the run from inside the diagram: the check's event handler
-returns ``EventStatus.ReachedTermination``, and the Simulator's ``AdvanceTo``
-returns early with ``kReachedTerminationCondition``.
+A fall (a trunk tipping over or sinking, hundreds of milliseconds) takes far
+longer than a control period, so the trunk is checked every
+FALL_CHECK_PERIOD, from the plant's state vector (no body poses copied into
+Python), and a fall ends the run from inside the diagram: the check's event
+handler returns ``EventStatus.ReachedTermination``, and the Simulator's
+``AdvanceTo`` returns early with ``kReachedTerminationCondition``.
 """
 
 import math
 
 import numpy as np
 from pydrake.systems.framework import EventStatus, LeafSystem
+
+# s: each check is a Python callback; a fall is seen within 25 ms of its
+# threshold crossing, five of the walks' control periods.
+FALL_CHECK_PERIOD = 0.025
 
 
 class FallDetector(LeafSystem):
@@ -76,7 +81,9 @@ def QuaternionBaseTrunkPose(position_start):
     return trunk_pose
 
 
-def AddFallDetector(builder, plant, trunk_pose, min_height, max_tilt, period):
+def AddFallDetector(
+    builder, plant, trunk_pose, min_height, max_tilt, period=FALL_CHECK_PERIOD
+):
     """Adds a FallDetector ("fall_detector") reading ``plant``'s state."""
     detector = builder.AddNamedSystem(
         "fall_detector",
