@@ -8,7 +8,9 @@
    net of the reference source and logger it runs with.
 4. The walks (``bench_walks``): the humanoid's default walk and planar10's
    shibuya-table3-lpm walk against their plants alone replaying the same
-   joint references, and a humanoid walk's process overhead.
+   joint references, where the humanoid walk's time goes (each sensor
+   group's cost over the plant alone), and a humanoid walk's process
+   overhead.
 5. The sagittal walk of planar10 on shibuya-table3-lpm: realtime factor
    with Shibuya's PD + DOB (the default) and with Drake's implicit PD, and
    with the Meshcat recording of the replay; per wall and per CPU second
@@ -212,6 +214,10 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
             "planar10's walk, and its plant alone",
             lambda: bench_walks.planar_walk_against_plant(),
         ),
+        "humanoid_walk_costs": (
+            "where the humanoid walk's time goes",
+            lambda: bench_walks.humanoid_walk_costs(),
+        ),
         "walk_overhead": (
             "a humanoid walk's start-up and post-run work",
             lambda: bench_walks.walk_overhead(),
@@ -290,6 +296,18 @@ def _walk_tables(results: dict) -> list[str]:
             f"| {g(r['replay_realtime_factor_cpu'])}x "
             f"| {g(r['walk_over_replay'])} | {g(r['walk_over_replay_cpu'])} |"
         )
+    c = results["humanoid_walk_costs"]
+    lines += [
+        "",
+        "| humanoid default walk, CPU per simulated second | ms |",
+        "|---|---:|",
+        f"| the plant alone, replaying the walk's references | {g(c['plant_alone'])} |",
+        f"| + ankle F/T sensors and their ZMP | +{g(c['ft_zmp'])} |",
+        f"| + IMU: gyroscope, accelerometer, noise, attitude filter | +{g(c['imu'])} |",
+        f"| + fall detector | +{g(c['fall_detector'])} |",
+        f"| the walk (all of these, the stabilizer, the sources, the logs) "
+        f"| {g(c['walk'])} |",
+    ]
     o = results["walk_overhead"]
     lines += [
         "",

@@ -14,6 +14,16 @@ plant alone, and what a walk costs besides its simulation.
   are given as realtime factors of the wall time and of the process's CPU
   time: on a machine whose cores other work shares, the wall time counts
   the waits and the CPU time does not.
+- **Where the walk's time goes.** The plant alone replays the walk's
+  references again, once bare and once with each of the walk's sensor
+  groups added (their outputs unused): the ankle F/T sensors and their ZMP;
+  the IMU (Drake's gyroscope and accelerometer, integrated every plant
+  step, the noise model and the attitude filter, without the walk's
+  planned-acceleration subtraction); the fall detector. Each
+  group's cost is its CPU time per simulated second over the bare plant's,
+  the least of ``COST_REPEATS`` interleaved runs (another process on the
+  machine inflates single runs); the walk's own figure (its stabilizer, the
+  pattern sources, the logs, and all of the above) is measured the same way.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
@@ -51,8 +61,15 @@ from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.planar10 import MakePlanar10Plant
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.planning.scenario import load_scenario
+from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
+from zmpwalk.systems.sensors.fall_detector import (
+    AddFallDetector,
+    QuaternionBaseTrunkPose,
+)
+from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 SCENARIO = "kaynov-ten-steps"
+COST_REPEATS = 3
 PLANAR_SCENARIO = "shibuya-table3-lpm"
 # What `zmpwalk walk` imports before it runs a humanoid walk.
 WALK_IMPORTS = (
@@ -168,6 +185,70 @@ def planar_walk_against_plant(
         simulated,
     )
     return _against(walk, replay, options.plant.time_step)
+
+
+def _sensor_groups(options):
+    """name -> adds that sensor group of the walk's ``options`` (as run) to
+    (builder, HumanoidPlant)."""
+    return {
+        "ft_zmp": lambda b, parts: AddFootWrenchZmp(
+            b, parts.plant, parts.robot, options.ft_sensor
+        ),
+        "imu": lambda b, parts: AddImuAttitudeEstimator(
+            b,
+            parts.plant,
+            parts.robot.imu_frame,
+            options.imu_noise,
+            options.attitude_estimator,
+        ),
+        "fall_detector": lambda b, parts: AddFallDetector(
+            b,
+            parts.plant,
+            QuaternionBaseTrunkPose(parts.robot.floating_joint.position_start()),
+            0.0,
+            1.0,
+        ),
+    }
+
+
+def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
+    """CPU ms per simulated second of the default walk (``options``) and of
+    its plant alone replaying its references, bare and with each sensor
+    group (module docstring): ``plant_alone``, ``walk``, and each group's
+    cost over the bare plant (``ft_zmp``, ``imu``, ``fall_detector``)."""
+    options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
+    h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
+    walk = []
+    for _ in range(COST_REPEATS):
+        run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
+        walk.append(cpu / run.simulated)
+    log = run.logs["desired_state"]
+    references = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
+    variants = {"plant_alone": None, **_sensor_groups(h.options)}
+    costs = {name: [] for name in variants}
+    for _ in range(COST_REPEATS):
+        for name, add in variants.items():
+            builder = DiagramBuilder()
+            parts = AddHumanoidPlant(builder, h.options)
+            if add is not None:
+                add(builder, parts)
+            replay = _replay(
+                builder,
+                parts.plant,
+                parts.robot,
+                references,
+                lambda c, p=parts: SetHumanoidPosture(
+                    p.plant, c, p.robot, h.q0, h.X_WPelvis0
+                ),
+                run.simulated,
+            )
+            costs[name].append(replay["cpu_s"] / run.simulated)
+    best = {name: 1e3 * min(values) for name, values in costs.items()}
+    out = {"plant_alone": best["plant_alone"], "walk": 1e3 * min(walk)}
+    for name in variants:
+        if name != "plant_alone":
+            out[name] = best[name] - best["plant_alone"]
+    return out
 
 
 def _fresh_interpreter(arguments) -> float:
