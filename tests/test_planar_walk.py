@@ -118,31 +118,51 @@ def test_stop_scenario_walks_and_stops(tmp_path):
     assert len(replay) > 1_000_000  # meshcat.js inlined: self-contained
 
 
+def _walk_table3(planner, servo):
+    return simulate_planar_walk(
+        load_scenario(f"shibuya-table3-{planner}"),
+        PlanarWalkOptions(planner=planner, servo=servo, record=False),
+    )
+
+
 @pytest.fixture(scope="module")
 def table3():
-    """shibuya-table3-lpm and -lipm walked, without the replay."""
-    return {
-        planner: simulate_planar_walk(
-            load_scenario(f"shibuya-table3-{planner}"),
-            PlanarWalkOptions(planner=planner, record=False),
-        )
-        for planner in ("lpm", "lipm")
-    }
+    """shibuya-table3-lpm and -lipm walked with the default servo (PD +
+    DOB), without the replay."""
+    return {planner: _walk_table3(planner, "pd-dob") for planner in ("lpm", "lipm")}
 
 
-@pytest.mark.parametrize("planner, rms_bound", [("lpm", 8e-3), ("lipm", 1.5e-2)])
-def test_table3_walks_track_the_plan(table3, planner, rms_bound):
+@pytest.fixture(scope="module")
+def table3_implicit_pd():
+    """The same walks on Drake's implicit PD, the servo the bounds were
+    first set for."""
+    return {planner: _walk_table3(planner, "pd") for planner in ("lpm", "lipm")}
+
+
+@pytest.mark.parametrize(
+    "planner, servo, rms_bound",
+    [
+        ("lpm", "pd-dob", 8e-3),
+        ("lipm", "pd-dob", 1.5e-2),
+        ("lpm", "pd", 8e-3),
+        ("lipm", "pd", 1.2e-2),
+    ],
+)
+def test_table3_walks_track_the_plan(
+    table3, table3_implicit_pd, planner, servo, rms_bound
+):
     """Table III's four strides, LPM and LIPM, with the default servo (PD +
-    DOB): no fall, all five steps, the planned distance walked at the feet
-    within 1 cm (1 mm measured);
+    DOB) and with Drake's implicit PD: no fall, all five steps, the planned
+    distance walked at the feet within 1 cm (1 mm measured);
     over the walking window the F/T ZMP tracks the plan within the bound
-    (6.1 and 13.8 mm measured, the goal is 1.5 cm; LIPM's instantaneous
-    exchanges throw the stiffer servo's ZMP up to 6 cm past the new stance
-    ankle for 0.1 s; 4.2 and 6.0 mm with the implicit PD) and stays 5 cm
-    inside the support interval (6.9, 5.8 measured); the pattern's
-    multibody ZMP is on the plan (LIPM: its instantaneous exchanges leave
-    1.4 mm)."""
-    m = table3[planner].metrics
+    (PD + DOB: 6.1 and 13.8 mm measured, the goal is 1.5 cm; LIPM's
+    instantaneous exchanges throw the stiffer servo's ZMP up to 6 cm past
+    the new stance ankle for 0.1 s; implicit PD: 4.2 and 6.0 mm, held to
+    the bounds set before the DOB) and stays 5 cm inside the support
+    interval (6.9, 5.8 measured); the pattern's multibody ZMP is on the
+    plan (LIPM: its instantaneous exchanges leave 1.4 mm)."""
+    walks = table3 if servo == "pd-dob" else table3_implicit_pd
+    m = walks[planner].metrics
     assert not m["fell"] and m["steps_completed"] == m["steps_planned"] == 5
     phases = MakeSagittalPlan(
         load_scenario(f"shibuya-table3-{planner}"), planner, SOLE
@@ -159,15 +179,19 @@ def test_table3_walks_track_the_plan(table3, planner, rms_bound):
     assert m["final_com_speed_mps"] < 1e-3
 
 
-def test_lpm_removes_the_simulated_acceleration_jump(table3):
+@pytest.mark.parametrize("servo, lipm_jump", [("pd-dob", 0.5), ("pd", 1.0)])
+def test_lpm_removes_the_simulated_acceleration_jump(
+    table3, table3_implicit_pd, servo, lipm_jump
+):
     """Shibuya's point on the simulated robot: the whole-body CoM's
     acceleration jumps at LIPM's support exchanges (0.75 m/s^2 measured
     with PD + DOB, 1.9 with the implicit PD; the planned waist's 3.57 m/s^2
     shared with the legs and spread by the landing), not at LPM's
-    switches (0.04); >= 10x (18 measured)."""
-    lpm = table3["lpm"].metrics["max_com_accel_jump_at_switch_simulated"]
-    lipm = table3["lipm"].metrics["max_com_accel_jump_at_switch_simulated"]
-    assert lipm > 0.5
+    switches (0.04); >= 10x (18 measured with PD + DOB)."""
+    walks = table3 if servo == "pd-dob" else table3_implicit_pd
+    lpm = walks["lpm"].metrics["max_com_accel_jump_at_switch_simulated"]
+    lipm = walks["lipm"].metrics["max_com_accel_jump_at_switch_simulated"]
+    assert lipm > lipm_jump
     assert lipm >= 10 * lpm
 
 
@@ -257,6 +281,20 @@ def test_a_fall_is_detected_and_ends_the_run():
     assert fall_time == simulated and simulated < 3.0
     q = h.plant.GetPositions(plant_context)
     assert q[base + 1] < FALL_HEIGHT or abs(q[base + 2]) > FALL_TILT
+
+
+def test_stop_on_the_implicit_pd_stands_within_5mm():
+    """shibuya-table4-stop on Drake's implicit PD: the standing parts track
+    the plan within 5 mm RMS (2.6 measured), the bound set before the
+    PD + DOB servo, whose contact and observer settling over the first
+    0.3 s take it to 6.2 (test_stop_scenario_walks_and_stops)."""
+    result = simulate_planar_walk(
+        load_scenario("shibuya-table4-stop"),
+        PlanarWalkOptions(servo="pd", record=False),
+    )
+    m = result.metrics
+    assert not m["fell"] and m["steps_completed"] == m["steps_planned"] == 2
+    assert m["rms_zmp_error_standing_m"] < 5e-3
 
 
 def test_walk_bad_input_is_one_line(tmp_path, capsys):
