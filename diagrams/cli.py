@@ -251,8 +251,9 @@ def _add_bench_command(subcommands):
         description="Times the pattern generators (offline, exact, online in a "
         "Simulator, against Drake's ZmpPlanner), the humanoid's default walk "
         "and the planar10 walk against their plants alone (realtime factors of "
-        "the wall and the CPU time), and a humanoid walk's start-up and "
-        "post-run work, one line per benchmark as it runs (about 2 min).",
+        "the wall and the CPU time), what each of the humanoid walk's sensor "
+        "groups costs over its plant alone, and a humanoid walk's start-up and "
+        "post-run work, one line per benchmark as it runs (about 5 min).",
     )
     bench.add_argument(
         "--quick", action="store_true", help="sizes up to 1e6 samples, not 1e7"
