@@ -297,14 +297,19 @@ def _walk_tables(results: dict) -> list[str]:
             f"| {g(r['walk_over_replay'])} | {g(r['walk_over_replay_cpu'])} |"
         )
     c = results["humanoid_walk_costs"]
+
+    def added(value):  # a group's cost; below the runs' scatter it can be < 0
+        return ("+" if value >= 0 else "-") + g(abs(value))
+
     lines += [
         "",
         "| humanoid default walk, CPU per simulated second | ms |",
         "|---|---:|",
         f"| the plant alone, replaying the walk's references | {g(c['plant_alone'])} |",
-        f"| + ankle F/T sensors and their ZMP | +{g(c['ft_zmp'])} |",
-        f"| + IMU: gyroscope, accelerometer, noise, attitude filter | +{g(c['imu'])} |",
-        f"| + fall detector | +{g(c['fall_detector'])} |",
+        f"| + ankle F/T sensors and their ZMP | {added(c['ft_zmp'])} |",
+        f"| + IMU: gyroscope, accelerometer, noise, attitude filter "
+        f"| {added(c['imu'])} |",
+        f"| + fall detector | {added(c['fall_detector'])} |",
         f"| the walk (all of these, the stabilizer, the sources, the logs) "
         f"| {g(c['walk'])} |",
     ]
