@@ -288,11 +288,14 @@ def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
     i = list(rows).index(joint.velocity_start())
     wrench = logs["contact_forces"].data()[i : i + 6].T
     state = logs["state"].data()
-    q, v = joint.position_start() + 4, plant.num_positions() + joint.velocity_start()
-    p_WPelvis = state[q : q + 3].T
+    # [qw, qx, qy, qz, x, y, z] and [w (3), v (3)] of the floating joint.
+    p_start = joint.position_start() + 4
+    v_start = plant.num_positions() + joint.velocity_start() + 3
+    p_WPelvis = state[p_start : p_start + 3].T
     if h.options.plant.use_sampled_output_ports:
         # The forces of the last step, taken at the posture it started from.
-        p_WPelvis = p_WPelvis - h.options.plant.time_step * state[v + 3 : v + 6].T
+        v_WPelvis = state[v_start : v_start + 3].T
+        p_WPelvis = p_WPelvis - h.options.plant.time_step * v_WPelvis
     return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 
