@@ -10,8 +10,16 @@ from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Trajector
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.models.contact import GRAVITY
-from zmpwalk.systems.sensors.imu_noise import AddImuNoise, ImuNoiseParams
-from zmpwalk.systems.sensors.noise import white_noise_density, white_noise_std
+from zmpwalk.systems.sensors.imu_noise import (
+    _IMU_NOISE_STREAM,
+    AddImuNoise,
+    ImuNoiseParams,
+)
+from zmpwalk.systems.sensors.noise import (
+    CounterGaussian,
+    white_noise_density,
+    white_noise_std,
+)
 
 STEP = 1e-3  # s, the integration step (the plant's)
 
@@ -125,3 +133,44 @@ def test_noise_density_gives_the_same_angle_random_walk_at_any_period():
         integrals.append(windows.sum(axis=1) * period)
     for integral in integrals:
         assert integral.std() == pytest.approx(density * np.sqrt(0.5), rel=0.1)
+
+
+def test_samples_are_the_mean_of_the_internal_samples_drawn_by_step():
+    """Still, with white noise and a bias random walk, sample k (5 ms,
+    offset 4.5 ms) is the mean over the five 1 ms steps j it covers of
+    gyro w + b_j + sigma_g n_j (b_j+1 = b_j + sigma_b sqrt(h) n'_j from the
+    turn-on bias) and f + sigma_a n''_j, the normals of step j drawn from
+    the seed by j: the definition, step by step, to 1e-12."""
+    params = ImuNoiseParams(
+        period=5e-3,
+        offset=4.5e-3,
+        integration_step=STEP,
+        gyro_noise_density=white_noise_density(0.01, 1e-3),
+        gyro_bias=[0.1, -0.2, 0.3],
+        gyro_bias_random_walk=0.05,
+        accel_noise_density=white_noise_density(0.2, 1e-3),
+        seed=3,
+    )
+    times, gyro, accel = _run(params, _still(), duration=0.2)
+    gaussian = CounterGaussian(params.seed, _IMU_NOISE_STREAM, 9)
+    sigma_g = white_noise_std(params.gyro_noise_density, STEP)
+    sigma_a = white_noise_std(params.accel_noise_density, STEP)
+    sigma_b = params.gyro_bias_random_walk * np.sqrt(STEP)
+    bias = np.array(params.gyro_bias)
+    expected_gyro, expected_accel = [], []
+    for k in range(int(round(times[-1] / params.period))):
+        g, a = np.zeros(3), np.zeros(3)
+        for j in range(5 * k, 5 * k + 5):
+            n = gaussian.draw(j)
+            g += bias + sigma_g * n[:3]
+            a += np.array([0.0, 0.0, GRAVITY]) + sigma_a * n[3:6]
+            bias = bias + sigma_b * n[6:]
+        expected_gyro.append(g / 5)
+        expected_accel.append(a / 5)
+    # The log at m periods shows the sample taken at offset + (m - 1) period,
+    # which covers the steps 5 (m - 1) ... 5 m - 1: the mean at index m - 1.
+    rows = np.round(times / params.period).astype(int) - 1
+    np.testing.assert_allclose(gyro, np.array(expected_gyro)[rows], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        accel, np.array(expected_accel)[rows], rtol=0, atol=1e-12
+    )
