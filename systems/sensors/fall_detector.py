@@ -32,8 +32,9 @@ class FallDetector(LeafSystem):
 
     Args:
         num_states: the size of plant_state.
-        trunk_pose: q -> (height m, tilt rad) of the trunk, from the plant's
-            positions (``QuaternionBaseTrunkPose``, or a planar robot's).
+        trunk_pose: x -> (height m, tilt rad) of the trunk, from the plant's
+            state x = [q; v] (its positions first: ``QuaternionBaseTrunkPose``,
+            or a planar robot's).
         min_height: m.
         max_tilt: rad.
         period: s, how often it looks.
