@@ -19,7 +19,7 @@ from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
-from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor, FootWrenchSensorParams
+from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import (
     AddFootWrenchZmp,
     ZmpFromFootWrenches,
@@ -230,19 +230,8 @@ def test_sampled_at_the_control_period_equals_the_plant_rate_zmp():
     down settles (its ZMP moves); between its samples it holds."""
     q, X_WPelvis = walking_posture("humanoid")
     builder, plant, robot = _holding(q)
-    fast = builder.AddSystem(ZmpFromFootWrenches(plant, robot))
-    sensor = builder.AddSystem(FootWrenchSensor(robot.ft_sensor_joint_index))
-    builder.Connect(
-        plant.get_reaction_forces_output_port(),
-        sensor.get_reaction_forces_input_port(),
-    )
-    for side in SIDES:
-        builder.Connect(
-            sensor.get_wrench_output_port(side), fast.get_wrench_input_port(side)
-        )
-    builder.Connect(
-        plant.get_body_poses_output_port(), fast.get_body_poses_input_port()
-    )
+    # The defaults: the sensors read and the ZMP sampled every plant step.
+    _, fast = AddFootWrenchZmp(builder, plant, robot, name_prefix="plant_rate_")
     control = 5e-3
     slow_params = FootWrenchSensorParams(period=control, offset=control - PERIOD / 2)
     _, slow = AddFootWrenchZmp(builder, plant, robot, slow_params)

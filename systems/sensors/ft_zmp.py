@@ -213,21 +213,24 @@ class ZmpFromFootWrenches(LeafSystem):
             zmp[0], zmp[1], valid[0] = x_mid, y_mid, 0.0
 
 
-def AddFootWrenchZmp(builder, plant, robot, sensor_params=None, zmp_params=None):
+def AddFootWrenchZmp(
+    builder, plant, robot, sensor_params=None, zmp_params=None, name_prefix=""
+):
     """Adds FootWrenchSensor and ZmpFromFootWrenches, wired to `plant`; the
     ZMP samples the sensors at their period and offset.
 
     Returns:
         (sensor, zmp): the two systems, named "foot_wrench_sensor" and
-        "zmp_from_foot_wrenches".
+        "zmp_from_foot_wrenches" after ``name_prefix`` (which tells a second
+        pair in one builder from the first).
     """
     sensor_params = sensor_params or FootWrenchSensorParams()
     sensor = builder.AddNamedSystem(
-        "foot_wrench_sensor",
+        f"{name_prefix}foot_wrench_sensor",
         FootWrenchSensor(robot.ft_sensor_joint_index, sensor_params),
     )
     zmp = builder.AddNamedSystem(
-        "zmp_from_foot_wrenches",
+        f"{name_prefix}zmp_from_foot_wrenches",
         ZmpFromFootWrenches(
             plant, robot, zmp_params, sensor_params.period, sensor_params.offset
         ),
