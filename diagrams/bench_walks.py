@@ -187,12 +187,12 @@ def planar_walk_against_plant(
     return _against(walk, replay, options.plant.time_step)
 
 
-def _sensor_groups(options):
-    """name -> adds that sensor group of the walk's ``options`` (as run) to
-    (builder, HumanoidPlant)."""
+def _sensor_groups(options, duration):
+    """name -> adds that sensor group of the walk's ``options`` (as run),
+    running for ``duration`` s, to (builder, HumanoidPlant)."""
     return {
         "ft_zmp": lambda b, parts: AddFootWrenchZmp(
-            b, parts.plant, parts.robot, options.ft_sensor
+            b, parts.plant, parts.robot, options.ft_sensor, duration=duration
         ),
         "imu": lambda b, parts: AddImuAttitudeEstimator(
             b,
@@ -200,6 +200,7 @@ def _sensor_groups(options):
             parts.robot.imu_frame,
             options.imu_noise,
             options.attitude_estimator,
+            duration=duration,
         ),
         "fall_detector": lambda b, parts: AddFallDetector(
             b,
@@ -224,7 +225,7 @@ def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
         walk.append(cpu / run.simulated)
     log = run.logs["desired_state"]
     references = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
-    variants = {"plant_alone": None, **_sensor_groups(h.options)}
+    variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
     costs = {name: [] for name in variants}
     for _ in range(COST_REPEATS):
         for name, add in variants.items():

@@ -270,6 +270,7 @@ def MakeHumanoidBalanceDiagram(
         pattern.get_output_port(),
         shares.get_output_port(),
         zmp_planned_port=planned.get_output_port(),
+        duration=end + options.settle_time,
     )
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, {})
     name = f"{figures.name}_balance_{options.excite}"

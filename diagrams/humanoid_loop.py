@@ -19,9 +19,10 @@ import numpy as np
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.primitives import Adder, LogVectorOutput
+from pydrake.systems.primitives import Adder
 
 from zmpwalk.diagrams.humanoid_options import HumanoidLoopOptions
+from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
 from zmpwalk.diagrams.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
@@ -91,6 +92,8 @@ def AddHumanoidLoop(
     foot_shares_port,
     imu_acceleration_port=None,
     zmp_planned_port=None,
+    *,
+    duration,
 ) -> HumanoidLoop:
     """Adds the sensors and the stabilizer of ``options`` (as run:
     ``options_as_run``), the stabilizer designed from the nominal robot's
@@ -101,9 +104,12 @@ def AddHumanoidLoop(
     planned acceleration, if given, is taken out of its accelerometer
     (``AddImuAttitudeEstimator``). The ZMP the pattern gives on its own is
     ``zmp_planned_port`` (``DecoupledStabilizer``), by default the
-    reference."""
+    reference. The job runs for ``duration`` s (the IMU's noise is drawn up
+    to then)."""
     plant, robot = parts.plant, parts.robot
-    _, zmp = AddFootWrenchZmp(builder, plant, robot, options.ft_sensor)
+    _, zmp = AddFootWrenchZmp(
+        builder, plant, robot, options.ft_sensor, duration=duration
+    )
     imu = AddImuAttitudeEstimator(
         builder,
         plant,
@@ -111,6 +117,7 @@ def AddHumanoidLoop(
         options.imu_noise,
         options.attitude_estimator,
         imu_acceleration_port,
+        duration,
     )
     fall_detector = AddFallDetector(
         builder,
@@ -175,7 +182,8 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
     """Logs (one sample per ``period`` s) of the loop's signals, the job's
     ``zmp_ref_port`` and its ``extra`` ports (name -> port), and exports
     ``zmp_ref``, ``zmp_measured``, ``trunk_roll_pitch``, ``desired_state`` (the
-    references the motors get) and ``plant_state``. Returns name -> logger."""
+    references the motors get) and ``plant_state``. Returns name ->
+    LoggedSignal (one logger, ``signal_log.LogSignals``)."""
     plant = loop.parts.plant
     zmp = loop.zmp
     attitude = loop.imu.estimator.get_roll_pitch_output_port()
@@ -195,10 +203,7 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
     if loop.stabilizer is not None:
         stabilizer = loop.stabilizer
         ports["correction"] = stabilizer.get_desired_state_correction_output_port()
-    logs = {}
-    for name, port in ports.items():
-        logs[name] = LogVectorOutput(port, builder, period)
-        logs[name].set_name(f"log_{name}")
+    logs = LogSignals(builder, ports, period)
     for name in ("zmp_ref", "zmp_measured", "desired_state"):
         builder.ExportOutput(ports[name], name)
     builder.ExportOutput(attitude, "trunk_roll_pitch")
@@ -213,7 +218,7 @@ class HumanoidDiagram:
 
     Args:
         loop: the HumanoidLoop around the plant.
-        logs: name -> VectorLogSink (AddHumanoidLogsAndPorts).
+        logs: name -> LoggedSignal (AddHumanoidLogsAndPorts).
         options: the options as run (``options_as_run``).
         q0, X_WPelvis0: the initial posture (joint angles rad, pelvis pose).
         duration: s, how long the job runs.
@@ -265,7 +270,7 @@ def BuildHumanoidDiagram(
 
 @dataclasses.dataclass
 class HumanoidRun:
-    """What run_humanoid returns: the logs (name -> VectorLog), when the
+    """What run_humanoid returns: the logs (name -> SignalSamples), when the
     robot fell (s, or None), the simulated and wall time (s) and the
     replay's HTML or None."""
 
@@ -278,7 +283,7 @@ class HumanoidRun:
 
 def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
     """The ground-truth ZMP (n, 2), m, at each row of the logs (name ->
-    VectorLog) of ``h``'s run: ``contact_zmp.ZmpFromBaseContactWrench`` of
+    SignalSamples) of ``h``'s run: ``contact_zmp.ZmpFromBaseContactWrench`` of
     the contact wrench on the pelvis's floating joint, moment about where
     the pelvis was when the plant computed it."""
     plant, joint = h.plant, h.robot.floating_joint
@@ -316,7 +321,7 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
         label,
         h.options.quiet,
     )
-    logs = {name: log.FindLog(context) for name, log in h.logs.items()}
+    logs = FindLogs(h.logs, context)
     detector = h.loop.fall_detector
     fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
     return HumanoidRun(logs, fall_time, simulated, wall, replay)

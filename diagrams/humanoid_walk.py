@@ -254,6 +254,7 @@ def MakeHumanoidWalkDiagram(
         desired_state,
         foot_shares.get_output_port(),
         imu_acceleration.get_output_port(),
+        duration=pattern.schedule.duration,
     )
     extra = {"com_ref": com_port, "schedule": schedule}
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref, period, extra)

@@ -80,7 +80,7 @@ def joint_errors(h, t, state) -> np.ndarray:
 
 def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
-    (PlanarWalkHandles): ``logs`` name -> VectorLog, when the robot fell (s,
+    (PlanarWalkHandles): ``logs`` name -> SignalSamples, when the robot fell (s,
     or None), the simulated time (s), ``times`` (wall, CPU) seconds the simulation took
     (the CPU time of this process, which other loads on the machine change
     less) and the replay's HTML or None."""

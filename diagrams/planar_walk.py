@@ -23,7 +23,7 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
+from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.diagrams.planar_disturbance import (
@@ -34,6 +34,7 @@ from zmpwalk.diagrams.planar_disturbance import (
 )
 from zmpwalk.diagrams.planar_log import planar_feet, planar_walk_result
 from zmpwalk.diagrams.replay import replay_recorder
+from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
 from zmpwalk.diagrams.walk_result import WalkResult, simulate_recorded
 from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
 from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
@@ -271,12 +272,7 @@ def MakePlanarWalkDiagram(
         builder.ExportOutput(ports[name], name)
     builder.ExportOutput(joints.get_output_port(), "joint_state_ref")
     builder.ExportOutput(ports["state"], "robot_state")
-    logs = {
-        name: LogVectorOutput(port, builder, publish_period=CONTROL_PERIOD)
-        for name, port in ports.items()
-    }
-    for name, log in logs.items():
-        log.set_name(f"log_{name}")
+    logs = LogSignals(builder, ports, CONTROL_PERIOD)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
@@ -350,7 +346,7 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
     """Simulates the walk ``h`` of ``scenario`` from the planned posture of
     t = 0, at rest, until the plan ends or the robot falls, recording the
     replay in ``meshcat`` if the options say so. Returns (the logs, name ->
-    VectorLog; when the robot fell, s, or None; the simulated time, s; (the
+    SignalSamples; when the robot fell, s, or None; the simulated time, s; (the
     wall time, the CPU time) of the simulation, s; the replay's HTML or
     None)."""
     simulator = Simulator(h.diagram)
@@ -375,7 +371,7 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
         scenario.name,
         h.options.quiet,
     )
-    logs = {name: log.FindLog(context) for name, log in h.logs.items()}
+    logs = FindLogs(h.logs, context)
     cpu = time.process_time() - cpu
     detector = h.fall_detector
     fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))

@@ -118,7 +118,11 @@ def _run_estimator(readings, times, noise_params, estimator_params, period=PERIO
     demux = builder.AddSystem(Demultiplexer([3, 3]))
     builder.Connect(source.get_output_port(), demux.get_input_port())
     noise = AddImuNoise(
-        builder, demux.get_output_port(0), demux.get_output_port(1), noise_params
+        builder,
+        demux.get_output_port(0),
+        demux.get_output_port(1),
+        noise_params,
+        times[-1],
     )
     estimator = builder.AddSystem(AttitudeEstimator(estimator_params))
     builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
@@ -276,7 +280,9 @@ def test_standing_tilted_humanoid(record_property, period):
     noise, estimator = _timed(
         TypicalMemsImuNoise(seed=3), AttitudeEstimatorParams(), period
     )
-    imu = AddImuAttitudeEstimator(builder, plant, robot.imu_frame, noise, estimator)
+    imu = AddImuAttitudeEstimator(
+        builder, plant, robot.imu_frame, noise, estimator, duration=3.5
+    )
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()
     context = plant.GetMyMutableContextFromRoot(root)

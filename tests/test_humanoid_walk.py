@@ -122,7 +122,8 @@ def test_walk_diagram_names_its_systems_and_exports_its_ports(
         "stabilizer",
         "joint_reference_adder",
         "attitude_estimator",
-        "log_zmp_measured",
+        "log",
+        "log_signals",
     ):
         assert name in names, name
     for port in (

@@ -35,7 +35,7 @@ def _run(params, signals, duration=2.0):
     demux = builder.AddSystem(Demultiplexer([3, 3]))
     builder.Connect(source.get_output_port(), demux.get_input_port())
     noise = AddImuNoise(
-        builder, demux.get_output_port(0), demux.get_output_port(1), params
+        builder, demux.get_output_port(0), demux.get_output_port(1), params, duration
     )
     logs = [
         LogVectorOutput(port, builder, params.period)

@@ -230,6 +230,7 @@ def AddImuAttitudeEstimator(
     noise_params=None,
     estimator_params=None,
     expected_acceleration_port=None,
+    duration=None,
 ):
     """Adds Drake's Gyroscope and Accelerometer at `imu_frame` (a frame fixed to
     a body, e.g. HumanoidHandles.imu_frame), the IMU's noise model
@@ -250,6 +251,8 @@ def AddImuAttitudeEstimator(
             axes, which equal the world's while the IMU stays level and
             faces +x, as it does in the pattern; what leaks is then only the
             unplanned acceleration.
+        duration: s, how long the IMU runs (``ImuNoise``; None if it is
+            noise-free).
     """
     body = imu_frame.body()
     X_BS = imu_frame.GetFixedPoseInBodyFrame()
@@ -283,7 +286,11 @@ def AddImuAttitudeEstimator(
         builder.Connect(negate.get_output_port(), planned.get_input_port(1))
         specific_force = planned.get_output_port()
     noise = AddImuNoise(
-        builder, gyroscope.get_measurement_output_port(), specific_force, noise_params
+        builder,
+        gyroscope.get_measurement_output_port(),
+        specific_force,
+        noise_params,
+        duration,
     )
     builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
     builder.Connect(

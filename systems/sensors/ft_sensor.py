@@ -19,6 +19,7 @@ from pydrake.systems.framework import LeafSystem
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.sensors.cached_outputs import DeclareCachedVectorOutputs
 from zmpwalk.systems.sensors.noise import (
+    CounterGaussian,
     DeclareGaussianScratch,
     SampleIndex,
     white_noise_std,
@@ -91,9 +92,12 @@ class FootWrenchSensor(LeafSystem):
         joint_indices: {"right": i, "left": j}, the F/T weld joints' indices
             into reaction_forces (HumanoidHandles.ft_sensor_joint_index).
         params: FootWrenchSensorParams.
+        duration: s, how long the run is, or None: the noise of the samples
+            up to then is drawn here, before the run (the same draws, read
+            from a table); later samples draw theirs as they come.
     """
 
-    def __init__(self, joint_indices, params=None):
+    def __init__(self, joint_indices, params=None, duration=None):
         super().__init__()
         params = params or FootWrenchSensorParams()
         self._joint_indices = [int(joint_indices[s]) for s in SIDES]
@@ -110,6 +114,12 @@ class FootWrenchSensor(LeafSystem):
             "reaction_forces", AbstractValue.Make([SpatialForce()])
         )
         self._gaussian = DeclareGaussianScratch(self, params.seed, _FT_NOISE_STREAM, 12)
+        self._noise_table = np.zeros((0, 2, 6))
+        if self._has_noise and duration is not None:
+            gaussian = CounterGaussian(params.seed, _FT_NOISE_STREAM, 12)
+            count = self._sample_index(duration) + 1
+            normals = gaussian.draw_range(0, count).reshape(count, 2, 6)
+            self._noise_table = self._noise_std.reshape(2, 6) * normals
         self._wrench_ports = DeclareCachedVectorOutputs(
             self,
             "foot_wrenches",
@@ -132,8 +142,11 @@ class FootWrenchSensor(LeafSystem):
             np.subtract(self._bias[i], forces[joint].get_coeffs(), out=wrenches[i])
         if self._has_noise:
             k = self._sample_index(context.get_time())
-            noise = self._gaussian.Eval(context).draw(k).reshape(2, 6)
-            wrenches += self._noise_std.reshape(2, 6) * noise
+            if k < len(self._noise_table):
+                wrenches += self._noise_table[k]
+            else:
+                noise = self._gaussian.Eval(context).draw(k).reshape(2, 6)
+                wrenches += self._noise_std.reshape(2, 6) * noise
         # np.minimum/maximum: np.clip costs several us.
         np.minimum(wrenches, self._limit, out=wrenches)
         np.maximum(wrenches, -self._limit, out=wrenches)

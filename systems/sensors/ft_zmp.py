@@ -173,23 +173,24 @@ class ZmpFromFootWrenches(LeafSystem):
         return self._foot_forces_port
 
     def _sample(self, context, state):
-        zmp = state.get_mutable_vector(self._zmp).get_mutable_value()
-        valid = state.get_mutable_vector(self._valid).get_mutable_value()
-        forces = state.get_mutable_vector(self._forces).get_mutable_value()
+        zmp = state.get_mutable_value(self._zmp)
+        valid = state.get_mutable_value(self._valid)
+        forces = state.get_mutable_value(self._forces)
         poses = self._body_poses_port.Eval(context)
         N_x = N_y = f_z = 0.0
         x_mid = y_mid = 0.0
         for i, (body, R_BS, points_B, weight) in enumerate(self._feet):
-            X_WB = poses[body]
             w = self._wrench_ports[i].Eval(context)
             if R_BS is not None:
                 w = (w.reshape(2, 3) @ R_BS.T).ravel()
-            # One product gives tau, f, p_BSo and p_BCm in world axes (Python
-            # floats: numpy scalars would cost more than the product).
+            # One product gives tau, f, p_BSo and p_BCm in world axes, and the
+            # body's origin (Python floats: numpy scalars cost more than the
+            # product).
+            X_WB = poses[body].GetAsMatrix34()
             rows = np.concatenate((w, points_B)).reshape(4, 3)
-            world = (rows @ X_WB.rotation().matrix().T).tolist()
+            world = (rows @ X_WB[:, :3].T).tolist()
             (tx, ty, _), (fx, fy, fz), p_BS, p_BCm = world
-            x0, y0, z0 = X_WB.translation().tolist()
+            x0, y0, z0 = X_WB[:, 3].tolist()
             x, y, z = x0 + p_BS[0], y0 + p_BS[1], z0 + p_BS[2]
             # Ground wrench at So: add the weight of the parts below the sensor,
             # at p_SoCm = p_BCm - p_BSo.
@@ -201,7 +202,7 @@ class ZmpFromFootWrenches(LeafSystem):
             nx = tx + y * fz - d * fy  # moment about (0, 0, z_ground)
             ny = ty + d * fx - x * fz
             forces[i] = fz
-            cop = state.get_mutable_vector(self._cops[i]).get_mutable_value()
+            cop = state.get_mutable_value(self._cops[i])
             if fz > self._threshold:
                 cop[0], cop[1] = -ny / fz, nx / fz
                 N_x, N_y, f_z = N_x + nx, N_y + ny, f_z + fz
@@ -214,10 +215,17 @@ class ZmpFromFootWrenches(LeafSystem):
 
 
 def AddFootWrenchZmp(
-    builder, plant, robot, sensor_params=None, zmp_params=None, name_prefix=""
+    builder,
+    plant,
+    robot,
+    sensor_params=None,
+    zmp_params=None,
+    name_prefix="",
+    duration=None,
 ):
-    """Adds FootWrenchSensor and ZmpFromFootWrenches, wired to `plant`; the
-    ZMP samples the sensors at their period and offset.
+    """Adds FootWrenchSensor (its noise drawn before a run of ``duration``
+    s, if given) and ZmpFromFootWrenches, wired to `plant`; the ZMP samples
+    the sensors at their period and offset.
 
     Returns:
         (sensor, zmp): the two systems, named "foot_wrench_sensor" and
@@ -227,7 +235,7 @@ def AddFootWrenchZmp(
     sensor_params = sensor_params or FootWrenchSensorParams()
     sensor = builder.AddNamedSystem(
         f"{name_prefix}foot_wrench_sensor",
-        FootWrenchSensor(robot.ft_sensor_joint_index, sensor_params),
+        FootWrenchSensor(robot.ft_sensor_joint_index, sensor_params, duration),
     )
     zmp = builder.AddNamedSystem(
         f"{name_prefix}zmp_from_foot_wrenches",

@@ -6,14 +6,17 @@ filter that reads them is systems/sensors/attitude_estimator.py.
 
 A MEMS IMU samples internally faster than it delivers and averages (or
 integrates: delta angles, delta velocities) down to its output rate. Here the
-averaging is exact and costs no Python at the plant's rate: Drake's
+averaging is exact and runs no Python in the simulation: Drake's
 ``DiscreteTimeIntegrator`` integrates the ideal signals at the plant's step
-(``AddImuNoise``), and `ImuNoise` differences the integrals once per output
-period. The internal samples are the integration steps: each carries its
-own bias and white noise at the integration step's std, drawn by the
-step's index (the same draws whatever the output period), and an output
-sample is their mean. That mean has the variance of one sample at the
-output period (``noise.white_noise_std``).
+(``AddImuNoise``), and `ImuNoise`, a diagram of Drake's primitives,
+differences the integrals once per output period. The internal samples are
+the integration steps: each carries its own bias and white noise at the
+integration step's std, drawn by the step's index (the same draws whatever
+the output period), and an output sample is their mean. That mean has the
+variance of one sample at the output period (``noise.white_noise_std``).
+The noise does not depend on the signal, so its samples are drawn before
+the run, up to the run's duration (``imu_noise_table``), and added from a
+table.
 """
 
 import dataclasses
@@ -21,12 +24,22 @@ import functools
 import math
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
-from pydrake.systems.primitives import DiscreteTimeIntegrator
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    Adder,
+    Demultiplexer,
+    DiscreteTimeIntegrator,
+    MatrixGain,
+    Multiplexer,
+    Saturation,
+    TrajectorySource,
+    ZeroOrderHold,
+)
+from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.systems.sensors.noise import (
-    DeclareGaussianScratch,
+    CounterGaussian,
     white_noise_density,
     white_noise_std,
 )
@@ -86,15 +99,90 @@ def TypicalMemsImuNoise(seed=0):
     )
 
 
-class ImuNoise(LeafSystem):
+@dataclasses.dataclass
+class ImuNoiseTable:
+    """The IMU's noise, sample by sample, drawn before a run.
+
+    Args:
+        times: s, (n,) the sample instants t_k = offset + k period.
+        noise: (n, 6) what sample k adds to the signals' means over its
+            period: [gyro bias b_k + white noise + the bias walk's mean over
+            the period (3); accelerometer bias + white noise (3)].
+        bias_after: rad/s, (n, 3) the gyro's (true) bias after sample k:
+            b_k+1, the bias of the next internal sample.
+    """
+
+    times: np.ndarray
+    noise: np.ndarray
+    bias_after: np.ndarray
+
+
+def imu_noise_table(params, duration) -> ImuNoiseTable:
+    """The noise of the samples of ``params`` (ImuNoiseParams) up to
+    ``duration`` (s), by the definition (ImuNoise): sample k covers the m =
+    period / h integration steps j = k m, ..., k m + m - 1 (h the
+    integration step) and adds mean_j(b_j + sigma_g n_j) and
+    mean_j(b_a + sigma_a n''_j), with b_j+1 = b_j + sigma_b sqrt(h) n'_j from
+    the turn-on bias, the normals of step j drawn from the seed by j. A
+    sample at t = 0 with an offset of 0 covers no step and adds nothing.
+
+    Raises ValueError unless the period is a whole number of integration
+    steps and the first sample covers none or a whole period of them.
+    """
+    p, h = params, params.integration_step
+    m = round(p.period / h)
+    if m < 1 or not math.isclose(m * h, p.period, rel_tol=1e-9):
+        raise ValueError(
+            f"ImuNoiseParams.period: {p.period} s is not a whole number of"
+            f" integration steps ({h} s)"
+        )
+    first_steps = math.ceil(p.offset / h - 1e-6)
+    if first_steps not in (0, m):
+        raise ValueError(
+            f"ImuNoiseParams.offset: the first sample at {p.offset} s covers"
+            f" {first_steps} integration steps, neither 0 nor a period's {m}"
+        )
+    # The instants as the simulator computes them: offset + k period.
+    times = p.offset + np.arange(math.floor((duration - p.offset) / p.period) + 1) * (
+        p.period
+    )
+    skip = 1 if first_steps == 0 else 0  # the sample at t = 0 covers no step
+    n = len(times) - skip
+    walk_std = p.gyro_bias_random_walk * math.sqrt(h)
+    stds = np.array(
+        [white_noise_std(p.gyro_noise_density, h)] * 3
+        + [white_noise_std(p.accel_noise_density, h)] * 3
+        + [walk_std] * 3
+    )
+    if np.any(stds > 0.0):
+        gaussian = CounterGaussian(p.seed, _IMU_NOISE_STREAM, 9)
+        normals = gaussian.draw_range(0, n * m).reshape(n, m, 9)
+        white, walk, total = np.moveaxis((_mean_weights(m) @ normals) * stds, 1, 0)
+    else:
+        white = walk = total = np.zeros((n, 9))
+    # b_k: the turn-on bias plus the walk's increments of the samples before.
+    bias = np.cumsum(np.vstack([p.gyro_bias, total[:, 6:]]), axis=0)
+    noise = np.zeros((len(times), 6))
+    noise[skip:, :3] = bias[:-1] + white[:, :3] + walk[:, 6:]
+    noise[skip:, 3:] = np.asarray(p.accel_bias, dtype=float) + white[:, 3:6]
+    bias_after = np.vstack([bias[:skip], bias[1:]])
+    return ImuNoiseTable(times, noise, bias_after)
+
+
+class ImuNoise(Diagram):
     """Delivers the IMU's samples from the integrals of the ideal gyro and
     accelerometer signals: sample k at t_k is the mean over the integration
     steps j since the previous sample of the internal samples, gyro_k =
     clip(mean_j(w_j + b_j + sigma_g n_j)), b_{j+1} = b_j + sigma_b sqrt(h)
     n'_j, accelerometer_k = clip(mean_j(f_j + b_a + sigma_a n''_j)): the
-    signals' means are the integrals' increments over the time they cover,
-    sigma are the white-noise stds at the integration step h, and the
-    normals n_j are drawn by the step's index j = t_j / h.
+    signals' means are the integrals' increments over the period, sigma are
+    the white-noise stds at the integration step h, and the normals n_j are
+    drawn by the step's index j = t_j / h.
+
+    A diagram of Drake's primitives: the integrals sampled at t_k and at
+    t_k-1 (two zero-order holds in a row), their difference over the period,
+    plus the noise of sample k (``imu_noise_table``, from a zero-order-hold
+    trajectory), saturated.
 
     .. pydrake_system::
 
@@ -110,97 +198,97 @@ class ImuNoise(LeafSystem):
     specific_force_integral: the integral of R_SW (a_WS - g_W)
     (Accelerometer), m/s. Outputs (rad/s, m/s^2) hold the last sample, zeros
     before the first.
+
+    Args:
+        params: ImuNoiseParams.
+        duration: s, how long the IMU runs: its noise is drawn up to then
+            (past it the readings are NaN). None for a noise-free IMU (biases
+            only), which runs for any time.
     """
 
-    def __init__(self, params=None):
+    def __init__(self, params=None, duration=None):
         super().__init__()
         p = params or ImuNoiseParams()
-        h = p.integration_step
-        self._integration_step = h
-        walk_std = p.gyro_bias_random_walk * math.sqrt(h)
-        self._stds = np.array(
-            [white_noise_std(p.gyro_noise_density, h)] * 3
-            + [white_noise_std(p.accel_noise_density, h)] * 3
-            + [walk_std] * 3
+        noisy = (
+            p.gyro_noise_density > 0.0
+            or p.gyro_bias_random_walk > 0.0
+            or p.accel_noise_density > 0.0
         )
-        self._accel_bias = np.array(p.accel_bias, dtype=float)
-        self._limits = (p.gyro_limit, p.accel_limit)
-        self._has_noise = bool(np.any(self._stds > 0.0))
-        self._angular_velocity_port = self.DeclareVectorInputPort(
-            "angular_velocity_integral", 3
+        if noisy and duration is None:
+            raise ValueError("ImuNoise: a noisy IMU needs the run's duration")
+        # Noise-free, two samples give the biases (held for ever after).
+        horizon = p.offset + p.period if duration is None else duration
+        self._table = imu_noise_table(p, horizon)
+        self._period = p.period
+        self._turn_on_bias = np.array(p.gyro_bias, dtype=float)
+        builder = DiagramBuilder()
+        integrals = builder.AddNamedSystem("integrals", Multiplexer([3, 3]))
+        sampled, previous = (
+            builder.AddNamedSystem(name, ZeroOrderHold(p.period, 6, p.offset))
+            for name in ("integrals_at_sample", "integrals_at_previous_sample")
         )
-        self._specific_force_port = self.DeclareVectorInputPort(
-            "specific_force_integral", 3
+        both = builder.AddNamedSystem("both_samples", Multiplexer([6, 6]))
+        eye = np.eye(6) / p.period
+        mean = builder.AddNamedSystem(
+            "mean_over_period", MatrixGain(np.hstack([eye, -eye]))
         )
-        self._gyro_group = self.DeclareDiscreteState(3)
-        self._accel_group = self.DeclareDiscreteState(3)
-        self._bias_group = self.DeclareDiscreteState(np.array(p.gyro_bias, float))
-        # [the two integrals at the last sample (6), the time they cover]
-        self._last_group = self.DeclareDiscreteState(7)
-        self._gyro_port = self.DeclareStateOutputPort("gyro", self._gyro_group)
-        self._accel_port = self.DeclareStateOutputPort(
-            "accelerometer", self._accel_group
+        noise = builder.AddNamedSystem(
+            "noise_table", TrajectorySource(self._noise_trajectory(noisy))
         )
-        self._gaussian = DeclareGaussianScratch(self, p.seed, _IMU_NOISE_STREAM, 9)
-        self.DeclarePeriodicDiscreteUpdateEvent(p.period, p.offset, self._sample)
+        reading = builder.AddNamedSystem("mean_plus_noise", Adder(2, 6))
+        limits = np.repeat([p.gyro_limit, p.accel_limit], 3)
+        saturation = builder.AddNamedSystem("saturation", Saturation(-limits, limits))
+        split = builder.AddNamedSystem("gyro_accelerometer", Demultiplexer([3, 3]))
+        for output, input in (
+            (integrals.get_output_port(), sampled.get_input_port()),
+            (sampled.get_output_port(), previous.get_input_port()),
+            (sampled.get_output_port(), both.get_input_port(0)),
+            (previous.get_output_port(), both.get_input_port(1)),
+            (both.get_output_port(), mean.get_input_port()),
+            (mean.get_output_port(), reading.get_input_port(0)),
+            (noise.get_output_port(), reading.get_input_port(1)),
+            (reading.get_output_port(), saturation.get_input_port()),
+            (saturation.get_output_port(), split.get_input_port()),
+        ):
+            builder.Connect(output, input)
+        names = ("angular_velocity_integral", "specific_force_integral")
+        for i, name in enumerate(names):
+            builder.ExportInput(integrals.get_input_port(i), name)
+        for i, name in enumerate(("gyro", "accelerometer")):
+            builder.ExportOutput(split.get_output_port(i), name)
+        builder.BuildInto(self)
+
+    def _noise_trajectory(self, noisy):
+        """The table as a zero-order hold: zeros before the first sample,
+        then each sample's noise from its instant on; NaN a period past the
+        last, or, noise-free, the biases for ever."""
+        times, noise = self._table.times, self._table.noise
+        end = times[-1] + self._period
+        tail = np.full((2, 6), np.nan) if noisy else np.vstack([noise[-1]] * 2)
+        times = np.concatenate([[0.0], times, [end, end + self._period]])
+        values = np.vstack([np.zeros(6), noise, tail])
+        start = 1 if times[1] == 0.0 else 0  # a sample at t = 0
+        return PiecewisePolynomial.ZeroOrderHold(times[start:], values[start:].T)
 
     def get_angular_velocity_integral_input_port(self):
-        return self._angular_velocity_port
+        return self.GetInputPort("angular_velocity_integral")
 
     def get_specific_force_integral_input_port(self):
-        return self._specific_force_port
+        return self.GetInputPort("specific_force_integral")
 
     def get_gyro_output_port(self):
-        return self._gyro_port
+        return self.GetOutputPort("gyro")
 
     def get_accelerometer_output_port(self):
-        return self._accel_port
+        return self.GetOutputPort("accelerometer")
 
     def get_gyro_bias(self, context):
-        """rad/s, the sensor's current (true) gyro bias, for tests."""
-        return context.get_discrete_state(self._bias_group).CopyToVector()
-
-    def _sample(self, context, discrete_state):
-        t = context.get_time()
-        last = discrete_state.get_mutable_vector(self._last_group).get_mutable_value()
-        # The integrals hold the integration steps before t (the integrators
-        # update at t too, after this reads them).
-        h = self._integration_step
-        covered = h * math.ceil(t / h - 1e-6)
-        last_covered = last[6]
-        elapsed = covered - last_covered
-        if elapsed <= 0.0:  # a sample at the start: no signal averaged yet
-            return
-        gyro = discrete_state.get_mutable_vector(self._gyro_group).get_mutable_value()
-        accel = discrete_state.get_mutable_vector(self._accel_group).get_mutable_value()
-        bias = discrete_state.get_mutable_vector(self._bias_group).get_mutable_value()
-        w_integral = self._angular_velocity_port.Eval(context)
-        f_integral = self._specific_force_port.Eval(context)
-        np.subtract(w_integral, last[:3], out=gyro)
-        np.subtract(f_integral, last[3:6], out=accel)
-        gyro /= elapsed
-        accel /= elapsed
-        last[:3], last[3:6], last[6] = w_integral, f_integral, covered
-        accel += self._accel_bias
-        if self._has_noise:
-            # The internal samples j of the steps covered, each with its own
-            # bias b_j = b_first + the walk's increments before j; their mean
-            # noise and bias are added to the means (one product:
-            # ``_mean_weights``).
-            first, end = round(last_covered / h), round(covered / h)
-            normals = self._gaussian.Eval(context).draw_range(first, end)
-            white, walk, total = (_mean_weights(end - first) @ normals) * self._stds
-            gyro += bias + white[:3] + walk[6:]
-            accel += white[3:6]
-            bias += total[6:]
-        else:
-            gyro += bias
-        # np.minimum/maximum: np.clip costs several us on 3 entries.
-        gyro_limit, accel_limit = self._limits
-        np.minimum(gyro, gyro_limit, out=gyro)
-        np.maximum(gyro, -gyro_limit, out=gyro)
-        np.minimum(accel, accel_limit, out=accel)
-        np.maximum(accel, -accel_limit, out=accel)
+        """rad/s, the sensor's current (true) gyro bias, for tests: the
+        turn-on bias before the first sample, then the bias after the last
+        sample at or before the context's time."""
+        table = self._table
+        k = np.searchsorted(table.times, context.get_time(), side="right") - 1
+        return (table.bias_after[k] if k >= 0 else self._turn_on_bias).copy()
 
 
 @functools.cache
@@ -212,14 +300,17 @@ def _mean_weights(m):
     return np.stack([np.full(m, 1.0 / m), (m - 1 - j) / m, np.ones(m)])
 
 
-def AddImuNoise(builder, angular_velocity_port, specific_force_port, params=None):
-    """Adds ImuNoise ("imu_noise") fed the integrals of the ideal
-    ``angular_velocity_port`` (rad/s) and ``specific_force_port`` (m/s^2),
-    each integrated by a DiscreteTimeIntegrator at the params'
-    integration_step ("imu_angular_velocity_integral",
-    "imu_specific_force_integral"). Returns the ImuNoise."""
+def AddImuNoise(
+    builder, angular_velocity_port, specific_force_port, params=None, duration=None
+):
+    """Adds ImuNoise ("imu_noise", running for ``duration`` s: None if it is
+    noise-free) fed the integrals of the ideal ``angular_velocity_port``
+    (rad/s) and ``specific_force_port`` (m/s^2), each integrated by a
+    DiscreteTimeIntegrator at the params' integration_step
+    ("imu_angular_velocity_integral", "imu_specific_force_integral").
+    Returns the ImuNoise."""
     params = params or ImuNoiseParams()
-    noise = builder.AddNamedSystem("imu_noise", ImuNoise(params))
+    noise = builder.AddNamedSystem("imu_noise", ImuNoise(params, duration))
     for name, port, target in (
         (
             "imu_angular_velocity_integral",
