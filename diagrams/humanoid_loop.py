@@ -297,10 +297,10 @@ def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
     p_start = joint.position_start() + 4
     v_start = plant.num_positions() + joint.velocity_start() + 3
     p_WPelvis = state[p_start : p_start + 3].T
-    if h.options.plant.use_sampled_output_ports:
+    if plant.has_sampled_output_ports():
         # The forces of the last step, taken at the posture it started from.
         v_WPelvis = state[v_start : v_start + 3].T
-        p_WPelvis = p_WPelvis - h.options.plant.time_step * v_WPelvis
+        p_WPelvis = p_WPelvis - plant.time_step() * v_WPelvis
     return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 

@@ -28,12 +28,42 @@ from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,
     ContactScheduleVector,
 )
+from zmpwalk.systems.sensors.contact_zmp import ZmpFromPlanarBaseContactForces
 
 
 def planar_feet(robot):
     """The foot bodies in the order of the F/T ZMP's foot_normal_forces
     (``ft_zmp``: right, left), which the contact ZMP's follow too."""
     return [robot.sole[side] for side in SIDES]
+
+
+def planar_true_zmp(h, logs):
+    """The ground-truth ZMP x (n,), m, and where it is valid (n,) at each row
+    of the logs (name -> SignalSamples) of the walk ``h``:
+    ``contact_zmp.ZmpFromPlanarBaseContactForces`` of the contact forces on
+    the planar base, at the trunk's origin where the step that computed them
+    started (``humanoid_loop.true_zmp`` says why)."""
+    plant, robot = h.plant, h.robot
+    instance, joint = robot.model_instance, robot.floating_joint
+
+    def rows(count, select):
+        indices = select(instance, np.arange(count, dtype=float)).astype(int)
+        return list(indices)
+
+    q_rows = rows(plant.num_positions(), plant.GetPositionsFromArray)
+    v_rows = rows(plant.num_velocities(), plant.GetVelocitiesFromArray)
+    q_start, v_start = (
+        q_rows.index(joint.position_start()),
+        v_rows.index(joint.velocity_start()),
+    )
+    state = logs["state"].data()
+    forces = logs["contact_forces"].data()[v_start : v_start + 3].T
+    p_WMo = state[q_start : q_start + 2].T  # [x, z]
+    if plant.has_sampled_output_ports():
+        v_WMo = state[len(q_rows) + v_start :][:2].T
+        p_WMo = p_WMo - plant.time_step() * v_WMo
+    zmp, valid = ZmpFromPlanarBaseContactForces(forces, p_WMo)
+    return zmp[:, 0], valid
 
 
 def support_interval(context, feet, loaded):
@@ -96,8 +126,7 @@ def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
     zmp_ref = logs["zmp_ref"].data()[0]
     zmp = logs["zmp_measured"].data()[0]
     valid = logs["zmp_valid"].data()[0] > 0.5
-    zmp_true = logs["zmp_true"].data()[0]
-    true_valid = logs["zmp_true_valid"].data()[0] > 0.5
+    zmp_true, true_valid = planar_true_zmp(h, logs)
     margin = np.where(
         valid, support_interval_margin(zmp, support[:, 0], support[:, 1]), np.nan
     )

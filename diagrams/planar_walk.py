@@ -2,8 +2,9 @@
 whole (``planar_pattern``: the waist corrected for the multibody robot, the
 joint references, with the PD sag feed-forward for the implicit PD) ->
 joint servos (``joint_servo``: Shibuya's PD + disturbance observer on the
-geared joints by default) -> plant -> ZMP from the ankle F/T welds, and from
-the contact results as ground truth.
+geared joints by default) -> plant -> ZMP from the ankle F/T welds, and,
+as ground truth, the ZMP of the plant's contact forces on the base (logged,
+and computed after the run: ``planar_log.planar_true_zmp``).
 
 Every sagittal planner here is a closed form or a pattern generated before
 the walk (``sagittal_planner``), so nothing in the chain from the plan to
@@ -32,7 +33,7 @@ from zmpwalk.diagrams.planar_disturbance import (
     KneeWindow,
     StanceKneeWindow,
 )
-from zmpwalk.diagrams.planar_log import planar_feet, planar_walk_result
+from zmpwalk.diagrams.planar_log import planar_walk_result
 from zmpwalk.diagrams.replay import replay_recorder
 from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
 from zmpwalk.diagrams.walk_result import WalkResult, simulate_recorded
@@ -60,7 +61,6 @@ from zmpwalk.systems.pattern.sagittal_planner import MakeSagittalPlan, SagittalP
 from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
 from zmpwalk.systems.planning.contact_schedule import ContactScheduleTrajectory
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
-from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
 from zmpwalk.systems.sensors.fall_detector import AddFallDetector
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
@@ -247,7 +247,6 @@ def MakePlanarWalkDiagram(
         offset=sample_offset(CONTROL_PERIOD, options.plant.time_step),
     )
     _, zmp = AddFootWrenchZmp(builder, plant, robot, ft)
-    truth = AddContactZmp(builder, plant, planar_feet(robot))
     base = robot.floating_joint.position_start()
     fall_detector = AddFallDetector(
         builder,
@@ -264,11 +263,12 @@ def MakePlanarWalkDiagram(
         "zmp_measured": zmp.get_zmp_measured_output_port(),
         "zmp_valid": zmp.get_zmp_valid_output_port(),
         "foot_normal_forces": zmp.get_foot_normal_forces_output_port(),
-        "zmp_true": truth.get_zmp_output_port(),
-        "zmp_true_valid": truth.get_zmp_valid_output_port(),
+        "contact_forces": plant.get_generalized_contact_forces_output_port(
+            robot.model_instance
+        ),
         "joint_torque": plant.get_net_actuation_output_port(robot.model_instance),
     }
-    for name in ("com_ref", "zmp_ref", "schedule", "zmp_measured", "zmp_true"):
+    for name in ("com_ref", "zmp_ref", "schedule", "zmp_measured"):
         builder.ExportOutput(ports[name], name)
     builder.ExportOutput(joints.get_output_port(), "joint_state_ref")
     builder.ExportOutput(ports["state"], "robot_state")

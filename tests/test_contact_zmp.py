@@ -50,6 +50,7 @@ from zmpwalk.systems.sensors.contact_zmp import (
     AddContactZmp,
     ContactZmp,
     ZmpFromBaseContactWrench,
+    ZmpFromPlanarBaseContactForces,
 )
 
 X_LEFT, X_RIGHT = -0.05, 0.05
@@ -296,3 +297,48 @@ def test_base_contact_wrench_zmp_is_the_contact_results_zmp():
     assert np.max(np.linalg.norm(v, axis=1)) > 0.01  # the pelvis moved
     unshifted, _ = ZmpFromBaseContactWrench(forces[:, :6], p)
     assert np.max(np.abs(unshifted - zmp)) > 1e-5
+
+
+def test_planar_base_contact_forces_zmp_is_the_contact_results_zmp():
+    """planar10 standing on feet 0.15 m apart under a 30 N forward push on
+    the trunk (it sways): at every 1 ms step the ZMP from the planar base's
+    three generalized contact forces, at the trunk's origin where the step
+    started (p - h v), is the contact results' ZMP to 1e-9 m; at the logged
+    position it is off by more than 1e-6 m."""
+    h = 1e-3
+    builder, plant, _, robot = MakePlanar10Plant(h)
+    posture = standing_posture(0.55, 0.10, -0.05, waist_x=0.0)
+    hold = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
+    builder.Connect(
+        hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
+    )
+    push = ExternallyAppliedSpatialForce()
+    push.body_index = plant.GetBodyByName(planar10.TRUNK_BODY).index()
+    push.F_Bq_W = SpatialForce([0, 0, 0], [30.0, 0.0, 0.0])
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make([push])))
+    builder.Connect(
+        source.get_output_port(), plant.get_applied_spatial_force_input_port()
+    )
+    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
+    ports = (
+        truth.get_zmp_output_port(),
+        truth.get_zmp_valid_output_port(),
+        plant.get_generalized_contact_forces_output_port(robot.model_instance),
+        plant.get_state_output_port(),
+    )
+    loggers = [LogVectorOutput(port, builder, h) for port in ports]
+    simulator = Simulator(builder.Build())
+    root = simulator.get_mutable_context()
+    SetPlanar10Posture(plant, plant.GetMyMutableContextFromRoot(root), robot, posture)
+    simulator.AdvanceTo(0.5)
+    zmp, valid, forces, state = (log.FindLog(root).data().T for log in loggers)
+    joint = robot.floating_joint
+    assert joint.velocity_start() == 0 and joint.position_start() == 0
+    p, v = state[:, :2], state[:, plant.num_positions() :][:, :2]
+    ours, ours_valid = ZmpFromPlanarBaseContactForces(forces[:, :3], p - h * v)
+    np.testing.assert_array_equal(ours_valid, valid[:, 0] == 1.0)
+    assert valid[:, 0].mean() > 0.95
+    np.testing.assert_allclose(ours[:, 0], zmp[:, 0], rtol=0, atol=1e-9)
+    assert np.max(np.abs(v)) > 0.01  # the trunk moved
+    unshifted, _ = ZmpFromPlanarBaseContactForces(forces[:, :3], p)
+    assert np.max(np.abs(unshifted[:, 0] - zmp[:, 0])) > 1e-6

@@ -24,6 +24,9 @@ sampled output ports hold the forces of its last step, taken at the
 configuration that step started from, where the base was at p_WBo - h v_WBo
 (its update is q_n = q_(n-1) + h v_n, exact for the base's translation):
 with that point the moment matches the contact results' to 1e-14 N m.
+``ZmpFromPlanarBaseContactForces`` does the same for planar10's base, a
+``PlanarJoint`` in the world x-z plane whose three generalized forces are
+[f_x, f_z; the moment about -y], at the trunk's origin.
 """
 
 import numpy as np
@@ -207,6 +210,23 @@ def ZmpFromBaseContactWrench(
     zmp = np.stack([-N[:, 1] / f_z, N[:, 0] / f_z], axis=1)
     zmp[~valid] = 0.0
     return zmp, valid
+
+
+def ZmpFromPlanarBaseContactForces(
+    forces, p_WMo, min_force=CONTACT_ZMP_MIN_FORCE, ground_height=GROUND_HEIGHT
+):
+    """ZmpFromBaseContactWrench of a robot on a planar base (planar10's
+    ``PlanarJoint``: its x-y plane the world x-z plane, its angle about world
+    -y) from samples of the base's generalized contact forces (n, 3): [f_x,
+    f_z (N), moment about -y at the base's child frame origin Mo (N m)], Mo
+    at ``p_WMo`` (n, 2): [x, z], m. Returns (zmp (n, 2) m, valid (n,)
+    bool)."""
+    forces, p_WMo = np.atleast_2d(forces), np.atleast_2d(p_WMo)
+    f_x, f_z, tau = forces.T
+    zero = np.zeros_like(f_x)
+    wrench = np.stack([zero, -tau, zero, f_x, zero, f_z], axis=1)
+    p = np.stack([p_WMo[:, 0], zero, p_WMo[:, 1]], axis=1)
+    return ZmpFromBaseContactWrench(wrench, p, min_force, ground_height)
 
 
 def AddContactZmp(builder, plant, feet, min_force=CONTACT_ZMP_MIN_FORCE):
