@@ -41,8 +41,6 @@ linearizable with a plant.
 import dataclasses
 
 import numpy as np
-import scipy.linalg
-import scipy.optimize
 from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LinearSystem, MatrixGain, Multiplexer
@@ -108,6 +106,55 @@ class AnkleZmpLoopDesign:
         return float(np.min(np.abs(np.log(z)))) / self.time_period
 
 
+def expm(M):
+    """The matrix exponential of the small square matrix ``M``: its Taylor
+    series to order 20 on M / 2^s, ||M / 2^s||_1 <= 1/4 (the truncation is
+    below 1e-30 there), squared s times. The stabilizer's design needs no
+    scipy for it (scipy.linalg's import costs 0.2 s); tested against
+    scipy.linalg.expm."""
+    M = np.asarray(M, dtype=float)
+    norm = np.linalg.norm(M, 1)
+    s = max(0, int(np.ceil(np.log2(norm / 0.25)))) if norm > 0.0 else 0
+    A = M / 2.0**s
+    term = result = np.eye(len(M))
+    for k in range(1, 21):
+        term = term @ A / k
+        result = result + term
+    for _ in range(s):
+        result = result @ result
+    return result
+
+
+def _block_diag(*blocks):
+    """The block-diagonal matrix of the 2-D ``blocks``."""
+    blocks = [np.atleast_2d(np.asarray(b, dtype=float)) for b in blocks]
+    out = np.zeros(np.sum([b.shape for b in blocks], axis=0))
+    i = j = 0
+    for b in blocks:
+        out[i : i + b.shape[0], j : j + b.shape[1]] = b
+        i, j = i + b.shape[0], j + b.shape[1]
+    return out
+
+
+def golden_section_maximum(f, low, high, tolerance):
+    """The x in [low, high] where the unimodal ``f`` is largest, to
+    ``tolerance`` (golden-section search)."""
+    ratio = (np.sqrt(5.0) - 1.0) / 2.0
+    a, b = float(low), float(high)
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = f(c), f(d)
+    while b - a > tolerance:
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = f(d)
+    return 0.5 * (a + b)
+
+
 def _plant_as_run(linearization, time_period):
     """The plant sampled at the control period (module docstring)."""
     A, B = linearization.A(), linearization.B()
@@ -116,7 +163,7 @@ def _plant_as_run(linearization, time_period):
     # expm([[A, B], [0, 0]] T) = [[Ad, Bd], [0, 1]]: the command u[k] is held
     # over (t_k, t_k+1]. The ZMP sampled at t_k still sees the command held
     # before, u[k-1], through the spring's feedthrough D: hence u_prev.
-    Phi = scipy.linalg.expm(np.block([[A, B], [np.zeros((1, n + 1))]]) * time_period)
+    Phi = expm(np.block([[A, B], [np.zeros((1, n + 1))]]) * time_period)
     Ad = np.zeros((n + 1, n + 1))
     Ad[:n, :n] = Phi[:n, :n]
     Bd = np.vstack([Phi[:n, n:], [[1.0]]])
@@ -167,7 +214,7 @@ def DesignAnkleZmpLoop(
     target = np.linalg.solve(balance, np.r_[np.zeros(n), 1.0])
     # The estimator's model: [x_a, d] with d constant, y = C x_a + d. By
     # duality a discrete LQR on (A^T, C^T) gives the predictor gain L^T.
-    Az, Cz = scipy.linalg.block_diag(Ad, [[1.0]]), np.hstack([C, [[1.0]]])
+    Az, Cz = _block_diag(Ad, [[1.0]]), np.hstack([C, [[1.0]]])
     W = np.diag([*process_noise, _REGULARIZATION, disturbance_noise])
     estimator_t, _ = DiscreteTimeLinearQuadraticRegulator(
         Az.T, Cz.T, W, np.array([[measurement_noise]])
@@ -197,10 +244,10 @@ def controller_matrices(design: AnkleZmpLoopDesign):
     # u = u_m - K (x_hat - x_m) - G d_hat,  u_m = -K_f x_m + G_f r.
     Cu = np.hstack([-K, [[-G]], K - Kf])
     Du = np.array([[0.0, Gf]])
-    Az = scipy.linalg.block_diag(Ad, [[1.0]])
+    Az = _block_diag(Ad, [[1.0]])
     Bz = np.vstack([Bd, [[0.0]]])
     Cz = np.hstack([C, [[1.0]]])
-    A = scipy.linalg.block_diag(Az - L @ Cz, Ad - Bd @ Kf)
+    A = _block_diag(Az - L @ Cz, Ad - Bd @ Kf)
     B = np.zeros((2 * n + 1, 2))
     B[: n + 1, 0:1] = L
     B[n + 1 :, 1:2] = Bd * Gf
@@ -331,14 +378,9 @@ def ZmpLoopFigures(design: AnkleZmpLoopDesign, step_frequency=None) -> dict:
     k = int(np.argmax(S))
     peak_frequency, peak = float(omega[k]), float(S[k])
     if 0 < k < len(omega) - 1:
-        best = scipy.optimize.minimize_scalar(
-            lambda w: -magnitude(w),
-            bounds=(omega[k - 1], omega[k + 1]),
-            method="bounded",
-            options=dict(xatol=1e-9),
-        )
-        if -best.fun > peak:
-            peak_frequency, peak = float(best.x), float(-best.fun)
+        w = golden_section_maximum(magnitude, omega[k - 1], omega[k + 1], 1e-9)
+        if magnitude(w) > peak:
+            peak_frequency, peak = w, magnitude(w)
     t, zmp, _ = ZmpReferenceStep(design, STEP_AMPLITUDE, STEP_DURATION)
     settle, undershoot = zmp_step_figures(t, zmp, STEP_AMPLITUDE)
     step = None if step_frequency is None else magnitude(step_frequency)

@@ -17,7 +17,6 @@ damping only shortens the higher level's own step.
 """
 
 import numpy as np
-from scipy.linalg.lapack import dgesdd
 
 # Singular values below this are rank loss: their directions go to the levels
 # below (units of J, per unit of q).
@@ -26,6 +25,10 @@ RANK_TOLERANCE = 1e-10
 
 def _svd(A):
     # LAPACK's driver directly: numpy.linalg.svd costs 3-4x as much on 9 x 9.
+    # Imported here: scipy.linalg takes 0.2 s to import, and the humanoid's
+    # jobs never call this.
+    from scipy.linalg.lapack import dgesdd
+
     U, s, Vt, info = dgesdd(A, compute_uv=1, full_matrices=1)
     if info != 0:
         raise RuntimeError(f"SVD did not converge (LAPACK info {info})")

@@ -21,7 +21,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from scipy.optimize import brentq
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.systems.pattern.lpm_pendulum import pendulum_height, periodic_speed
@@ -96,6 +95,8 @@ def stop_crossing_alpha(stride, single_support, com_height, gravity=GRAVITY, *, 
     low, high = 0.01, 0.999
     if margin(low) * margin(high) > 0.0:
         return None
+    from scipy.optimize import brentq  # here: scipy.optimize takes 0.3 s to import
+
     return brentq(margin, low, high, xtol=1e-12)
 
 
