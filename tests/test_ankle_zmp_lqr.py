@@ -4,7 +4,6 @@ disturbance response, and the design's figures on the humanoid."""
 
 import numpy as np
 import pytest
-import scipy.linalg
 import scipy.signal
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -24,8 +23,6 @@ from zmpwalk.systems.control.ankle_zmp_lqr import (
     ZmpLoopFigures,
     ZmpLoopSensitivity,
     ZmpReferenceStep,
-    expm,
-    golden_section_maximum,
     zmp_step_figures,
 )
 from zmpwalk.systems.control.compliant_ankle import LinearizeCompliantAnkle
@@ -258,36 +255,3 @@ def test_step_figures_of_a_sampled_response():
     zmp[-1] = 0.0
     assert zmp_step_figures(t, zmp, 0.03, start=1.0)[0] is None
     assert zmp_step_figures(t, -zmp, -0.03, start=1.0)[1] == pytest.approx(0.005)
-
-
-def test_expm_is_scipys():
-    """The design's matrix exponential equals scipy.linalg.expm on the
-    design's own augmented plant times T (1e-15 relative to its largest
-    entry) and on random 5 x 5 matrices of entries 1e-3 to 10 (1e-13: both
-    lose digits to the squarings as the norm grows), and on a nilpotent
-    matrix (exp = I + N + N^2 / 2); exp(0) = I."""
-    lin = LinearizeCompliantAnkle(MASS, LENGTH, STIFFNESS, DAMPING, foot_mass=1.2)
-    A, B = lin.A(), lin.B()
-    n = A.shape[0]
-    augmented = np.block([[A, B], [np.zeros((1, n + 1))]]) * PERIOD
-    rng = np.random.default_rng(4)
-    matrices = [(augmented, 1e-15)] + [
-        (scale * rng.standard_normal((5, 5)), 1e-13) for scale in (1e-3, 0.1, 1.0, 10.0)
-    ]
-    for M, tolerance in matrices:
-        expected = scipy.linalg.expm(M)
-        error = np.abs(expm(M) - expected).max() / np.abs(expected).max()
-        assert error < tolerance
-    N = np.array([[0.0, 2.0, -1.0], [0.0, 0.0, 3.0], [0.0, 0.0, 0.0]])
-    # N^3 = 0: exp(N) = I + N + N^2 / 2, the closed form.
-    np.testing.assert_allclose(expm(N), np.eye(3) + N + N @ N / 2, rtol=0, atol=1e-15)
-    np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
-
-
-def test_golden_section_finds_the_maximum():
-    """The golden-section search finds the maximum of a smooth unimodal
-    function to its tolerance, at an interior point and at an end."""
-    at = golden_section_maximum(lambda x: -((x - 0.3) ** 2), 0.0, 1.0, 1e-10)
-    assert at == pytest.approx(0.3, abs=1e-9)
-    at = golden_section_maximum(lambda x: np.sin(x), 2.0, 3.0, 1e-10)
-    assert at == pytest.approx(2.0, abs=1e-9)

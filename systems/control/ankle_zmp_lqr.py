@@ -45,6 +45,12 @@ from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, LinearSystem, MatrixGain, Multiplexer
 
+from zmpwalk.systems.control.numerics import (
+    block_diag,
+    expm,
+    golden_section_maximum,
+)
+
 # The loop's figures (``ZmpLoopFigures``): |S| this slow stands for its DC
 # value (S(0) = 0 exactly with the offset estimate; what is left at a finite
 # frequency is how slow the estimate is).
@@ -106,55 +112,6 @@ class AnkleZmpLoopDesign:
         return float(np.min(np.abs(np.log(z)))) / self.time_period
 
 
-def expm(M):
-    """The matrix exponential of the small square matrix ``M``: its Taylor
-    series to order 20 on M / 2^s, ||M / 2^s||_1 <= 1/4 (the truncation is
-    below 1e-30 there), squared s times. The stabilizer's design needs no
-    scipy for it (scipy.linalg's import costs 0.2 s); tested against
-    scipy.linalg.expm."""
-    M = np.asarray(M, dtype=float)
-    norm = np.linalg.norm(M, 1)
-    s = max(0, int(np.ceil(np.log2(norm / 0.25)))) if norm > 0.0 else 0
-    A = M / 2.0**s
-    term = result = np.eye(len(M))
-    for k in range(1, 21):
-        term = term @ A / k
-        result = result + term
-    for _ in range(s):
-        result = result @ result
-    return result
-
-
-def _block_diag(*blocks):
-    """The block-diagonal matrix of the 2-D ``blocks``."""
-    blocks = [np.atleast_2d(np.asarray(b, dtype=float)) for b in blocks]
-    out = np.zeros(np.sum([b.shape for b in blocks], axis=0))
-    i = j = 0
-    for b in blocks:
-        out[i : i + b.shape[0], j : j + b.shape[1]] = b
-        i, j = i + b.shape[0], j + b.shape[1]
-    return out
-
-
-def golden_section_maximum(f, low, high, tolerance):
-    """The x in [low, high] where the unimodal ``f`` is largest, to
-    ``tolerance`` (golden-section search)."""
-    ratio = (np.sqrt(5.0) - 1.0) / 2.0
-    a, b = float(low), float(high)
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = f(c), f(d)
-    while b - a > tolerance:
-        if fc > fd:
-            b, d, fd = d, c, fc
-            c = b - ratio * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + ratio * (b - a)
-            fd = f(d)
-    return 0.5 * (a + b)
-
-
 def _plant_as_run(linearization, time_period):
     """The plant sampled at the control period (module docstring)."""
     A, B = linearization.A(), linearization.B()
@@ -214,7 +171,7 @@ def DesignAnkleZmpLoop(
     target = np.linalg.solve(balance, np.r_[np.zeros(n), 1.0])
     # The estimator's model: [x_a, d] with d constant, y = C x_a + d. By
     # duality a discrete LQR on (A^T, C^T) gives the predictor gain L^T.
-    Az, Cz = _block_diag(Ad, [[1.0]]), np.hstack([C, [[1.0]]])
+    Az, Cz = block_diag(Ad, [[1.0]]), np.hstack([C, [[1.0]]])
     W = np.diag([*process_noise, _REGULARIZATION, disturbance_noise])
     estimator_t, _ = DiscreteTimeLinearQuadraticRegulator(
         Az.T, Cz.T, W, np.array([[measurement_noise]])
@@ -244,10 +201,10 @@ def controller_matrices(design: AnkleZmpLoopDesign):
     # u = u_m - K (x_hat - x_m) - G d_hat,  u_m = -K_f x_m + G_f r.
     Cu = np.hstack([-K, [[-G]], K - Kf])
     Du = np.array([[0.0, Gf]])
-    Az = _block_diag(Ad, [[1.0]])
+    Az = block_diag(Ad, [[1.0]])
     Bz = np.vstack([Bd, [[0.0]]])
     Cz = np.hstack([C, [[1.0]]])
-    A = _block_diag(Az - L @ Cz, Ad - Bd @ Kf)
+    A = block_diag(Az - L @ Cz, Ad - Bd @ Kf)
     B = np.zeros((2 * n + 1, 2))
     B[: n + 1, 0:1] = L
     B[n + 1 :, 1:2] = Bd * Gf
