@@ -13,7 +13,9 @@ plant alone, and what a walk costs besides its simulation.
   measured in the same run, the ratio holds under the machine's load. Both
   are given as realtime factors of the wall time and of the process's CPU
   time: on a machine whose cores other work shares, the wall time counts
-  the waits and the CPU time does not.
+  the waits and the CPU time does not. Each is the least of ``REPEATS``
+  runs, the walk's and the replay's interleaved: another process on the
+  machine can slow a single run down by more than 2x.
 - **Where the walk's time goes.** The plant alone replays the walk's
   references again, once bare and once with each of the walk's sensor
   groups added (their outputs unused): the ankle F/T sensors and their ZMP;
@@ -21,8 +23,7 @@ plant alone, and what a walk costs besides its simulation.
   step, the noise model and the attitude filter, without the walk's
   planned-acceleration subtraction); the fall detector. Each
   group's cost is its CPU time per simulated second over the bare plant's,
-  the least of ``COST_REPEATS`` interleaved runs (another process on the
-  machine inflates single runs); the walk's own figure (its stabilizer, the
+  the least of ``REPEATS`` interleaved runs; the walk's own figure (its stabilizer, the
   pattern sources, the logs, and all of the above) is measured the same way.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
@@ -69,7 +70,7 @@ from zmpwalk.systems.sensors.fall_detector import (
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 SCENARIO = "kaynov-ten-steps"
-COST_REPEATS = 3
+REPEATS = 3
 PLANAR_SCENARIO = "shibuya-table3-lpm"
 # What `zmpwalk walk` imports before it runs a humanoid walk.
 WALK_IMPORTS = (
@@ -115,6 +116,15 @@ def _replay(builder, plant, robot, trajectory, set_posture, end_time) -> dict:
     }
 
 
+def _least(timings: list) -> dict:
+    """The first of ``timings`` (dicts of simulated_s, wall_s, cpu_s, ...)
+    with the least wall and the least CPU time of them all."""
+    least = dict(timings[0])
+    for key in ("wall_s", "cpu_s"):
+        least[key] = min(t[key] for t in timings)
+    return least
+
+
 def _against(walk: dict, replay: dict, plant_step: float) -> dict:
     """The realtime factors (wall and CPU) of the timings ``walk`` and
     ``replay`` (simulated_s, wall_s, cpu_s), the walk's over the replay's,
@@ -132,59 +142,74 @@ def _against(walk: dict, replay: dict, plant_step: float) -> dict:
     return out
 
 
-def humanoid_walk_against_plant(options: HumanoidWalkOptions | None = None) -> dict:
+def humanoid_walk_against_plant(
+    options: HumanoidWalkOptions | None = None, repeats: int = REPEATS
+) -> dict:
     """The walk of SCENARIO with ``options`` (default: the default walk)
     without the replay recording, and the plant alone replaying the desired
-    state its motors got (the log, a first-order hold): ``_against``."""
+    state its motors got (the log, a first-order hold), the least of
+    ``repeats`` interleaved runs each: ``_against``."""
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
-    run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
-    walk = {"simulated_s": run.simulated, "wall_s": run.wall, "cpu_s": cpu}
-    log = run.logs["desired_state"]
-    builder = DiagramBuilder()
-    parts = AddHumanoidPlant(builder, h.options)
-    replay = _replay(
-        builder,
-        parts.plant,
-        parts.robot,
-        PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
-        lambda c: SetHumanoidPosture(parts.plant, c, parts.robot, h.q0, h.X_WPelvis0),
-        run.simulated,
-    )
-    return _against(walk, replay, options.plant.time_step)
+    walks, replays = [], []
+    for _ in range(repeats):
+        run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
+        walks.append({"simulated_s": run.simulated, "wall_s": run.wall, "cpu_s": cpu})
+        log = run.logs["desired_state"]
+        builder = DiagramBuilder()
+        parts = AddHumanoidPlant(builder, h.options)
+        replays.append(
+            _replay(
+                builder,
+                parts.plant,
+                parts.robot,
+                PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
+                lambda c, p=parts: SetHumanoidPosture(
+                    p.plant, c, p.robot, h.q0, h.X_WPelvis0
+                ),
+                run.simulated,
+            )
+        )
+    return _against(_least(walks), _least(replays), options.plant.time_step)
 
 
 def planar_walk_against_plant(
-    options: PlanarWalkOptions | None = None, scenario_name: str = PLANAR_SCENARIO
+    options: PlanarWalkOptions | None = None,
+    scenario_name: str = PLANAR_SCENARIO,
+    repeats: int = REPEATS,
 ) -> dict:
     """planar10's walk of ``scenario_name`` with ``options`` (default: the
     ``lpm`` planner, the PD + DOB servo) without the replay recording, and
     planar10 alone, its joints on Drake's implicit PD at Table II's gains
-    whatever the walk's servo, replaying the planned joint pattern:
-    ``_against``."""
+    whatever the walk's servo, replaying the planned joint pattern, the
+    least of REPEATS interleaved runs each: ``_against``."""
     options = dataclasses.replace(options or PlanarWalkOptions(), record=False)
     scenario = load_scenario(scenario_name)
     h = MakePlanarWalkDiagram(scenario, options)
-    (_, _, simulated, (wall, _), _), _, cpu = _timed(
-        lambda: run_planar_walk(h, scenario)
-    )
-    walk = {"simulated_s": simulated, "wall_s": wall, "cpu_s": cpu}
-    builder = DiagramBuilder()
-    _, plant, _, robot = MakePlanar10Plant(
-        options.plant.time_step,
-        builder=builder,
-        payload=options.payload,
-        discrete_contact_approximation=options.plant.discrete_contact_approximation,
-    )
-    replay = _replay(
-        builder,
-        plant,
-        robot,
-        h.pattern.JointStateTrajectory(),
-        lambda c: plant.SetPositions(c, h.pattern.motion.q[0]),
-        simulated,
-    )
-    return _against(walk, replay, options.plant.time_step)
+    walks, replays = [], []
+    for _ in range(repeats):
+        (_, _, simulated, (wall, _), _), _, cpu = _timed(
+            lambda: run_planar_walk(h, scenario)
+        )
+        walks.append({"simulated_s": simulated, "wall_s": wall, "cpu_s": cpu})
+        builder = DiagramBuilder()
+        _, plant, _, robot = MakePlanar10Plant(
+            options.plant.time_step,
+            builder=builder,
+            payload=options.payload,
+            discrete_contact_approximation=options.plant.discrete_contact_approximation,
+        )
+        replays.append(
+            _replay(
+                builder,
+                plant,
+                robot,
+                h.pattern.JointStateTrajectory(),
+                lambda c, p=plant: p.SetPositions(c, h.pattern.motion.q[0]),
+                simulated,
+            )
+        )
+    return _against(_least(walks), _least(replays), options.plant.time_step)
 
 
 def _sensor_groups(options, duration):
@@ -220,14 +245,14 @@ def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
     walk = []
-    for _ in range(COST_REPEATS):
+    for _ in range(REPEATS):
         run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
         walk.append(cpu / run.simulated)
     log = run.logs["desired_state"]
     references = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
     costs = {name: [] for name in variants}
-    for _ in range(COST_REPEATS):
+    for _ in range(REPEATS):
         for name, add in variants.items():
             builder = DiagramBuilder()
             parts = AddHumanoidPlant(builder, h.options)

@@ -15,7 +15,7 @@ def test_planar_plant_alone_walks_the_walk():
     posture walks the walk's distance (1e-6 m) over the walk's simulated
     time."""
     options = PlanarWalkOptions(servo="pd", record=False)
-    bench = planar_walk_against_plant(options, scenario_name=SCENARIO)
+    bench = planar_walk_against_plant(options, scenario_name=SCENARIO, repeats=1)
     walk = simulate_planar_walk(load_scenario(SCENARIO), options)
     assert bench["simulated_s"] == walk.metrics["simulated_s"]
     assert bench["replay_distance_m"] == pytest.approx(
