@@ -20,12 +20,15 @@ REACTION = [
 ]
 
 
-def _run(params, read_period, duration=2.0, read_offset=0.0):
+def _run(params, read_period, duration=2.0, read_offset=0.0, tabulated=None):
     """The two sensors' readings (n, 6) each, read every ``read_period`` s
-    from ``read_offset`` on, with the reaction forces REACTION."""
+    from ``read_offset`` on, with the reaction forces REACTION; the noise
+    drawn before the run up to ``tabulated`` s, if given."""
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(REACTION)))
-    sensor = builder.AddSystem(FootWrenchSensor({"right": 0, "left": 1}, params))
+    sensor = builder.AddSystem(
+        FootWrenchSensor({"right": 0, "left": 1}, params, tabulated)
+    )
     builder.Connect(source.get_output_port(), sensor.get_reaction_forces_input_port())
     simulator = Simulator(builder.Build())
     context = sensor.GetMyContextFromRoot(simulator.get_context())
@@ -58,6 +61,9 @@ def test_foot_wrench_sensor_noise_bias_saturation_and_seed():
     assert np.max(left[:, 5]) == params.force_limit  # 5000 N clipped at 2000
     assert abs(np.corrcoef(right[:, 5], left[:, 3])[0, 1]) < 0.1
     np.testing.assert_array_equal(_run(params, period)[0], right)
+    # The noise drawn before the run, for half of it (the rest drawn as it
+    # comes): the same readings.
+    np.testing.assert_array_equal(_run(params, period, tabulated=1.0)[0], right)
     params.seed = 4
     assert not np.allclose(_run(params, period)[0], right)
 

@@ -24,7 +24,7 @@ from zmpwalk.systems.sensors.noise import (
 STEP = 1e-3  # s, the integration step (the plant's)
 
 
-def _run(params, signals, duration=2.0):
+def _run(params, signals, duration=2.0, noise_duration=None):
     """The IMU's samples for the ideal signals ``signals`` (a
     PiecewisePolynomial of 6 rows: [w (rad/s); f (m/s^2)]), logged at its
     period: (log times, gyro (n, 3), accelerometer (n, 3)). The log at
@@ -35,7 +35,11 @@ def _run(params, signals, duration=2.0):
     demux = builder.AddSystem(Demultiplexer([3, 3]))
     builder.Connect(source.get_output_port(), demux.get_input_port())
     noise = AddImuNoise(
-        builder, demux.get_output_port(0), demux.get_output_port(1), params, duration
+        builder,
+        demux.get_output_port(0),
+        demux.get_output_port(1),
+        params,
+        duration if noise_duration is None else noise_duration,
     )
     logs = [
         LogVectorOutput(port, builder, params.period)
@@ -174,3 +178,27 @@ def test_samples_are_the_mean_of_the_internal_samples_drawn_by_step():
     np.testing.assert_allclose(
         accel, np.array(expected_accel)[rows], rtol=0, atol=1e-12
     )
+
+
+def test_noise_is_drawn_for_the_duration():
+    """A noisy IMU needs the run's duration (ValueError without it); its
+    noise is drawn up to then and one sample more (the same samples as a
+    longer run's), and past that its readings are NaN, not held."""
+    params = ImuNoiseParams(
+        period=5e-3,
+        offset=4.5e-3,
+        integration_step=STEP,
+        gyro_noise_density=white_noise_density(0.01, 1e-3),
+        seed=4,
+    )
+    builder = DiagramBuilder()
+    source = builder.AddSystem(TrajectorySource(_still()))
+    demux = builder.AddSystem(Demultiplexer([3, 3]))
+    builder.Connect(source.get_output_port(), demux.get_input_port())
+    with pytest.raises(ValueError, match="duration"):
+        AddImuNoise(builder, demux.get_output_port(0), demux.get_output_port(1), params)
+    times, gyro, _ = _run(params, _still(), duration=0.5, noise_duration=0.2)
+    _, longer, _ = _run(params, _still(), duration=0.5)
+    drawn = times <= 0.2 + 5e-3 + 1e-9
+    np.testing.assert_array_equal(gyro[drawn], longer[drawn])
+    assert np.all(np.isnan(gyro[times > 0.2 + 2 * 5e-3 + 1e-9]))

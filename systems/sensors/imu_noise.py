@@ -119,7 +119,7 @@ class ImuNoiseTable:
 
 def imu_noise_table(params, duration) -> ImuNoiseTable:
     """The noise of the samples of ``params`` (ImuNoiseParams) up to
-    ``duration`` (s), by the definition (ImuNoise): sample k covers the m =
+    ``duration`` (s) and one more, by the definition (ImuNoise): sample k covers the m =
     period / h integration steps j = k m, ..., k m + m - 1 (h the
     integration step) and adds mean_j(b_j + sigma_g n_j) and
     mean_j(b_a + sigma_a n''_j), with b_j+1 = b_j + sigma_b sqrt(h) n'_j from
@@ -142,10 +142,10 @@ def imu_noise_table(params, duration) -> ImuNoiseTable:
             f"ImuNoiseParams.offset: the first sample at {p.offset} s covers"
             f" {first_steps} integration steps, neither 0 nor a period's {m}"
         )
-    # The instants as the simulator computes them: offset + k period.
-    times = p.offset + np.arange(math.floor((duration - p.offset) / p.period) + 1) * (
-        p.period
-    )
+    # The instants as the simulator computes them, offset + k period, one
+    # past the duration (a sample at its very end is not lost to rounding).
+    count = max(1, math.floor((duration - p.offset) / p.period) + 2)
+    times = p.offset + np.arange(count) * p.period
     skip = 1 if first_steps == 0 else 0  # the sample at t = 0 covers no step
     n = len(times) - skip
     walk_std = p.gyro_bias_random_walk * math.sqrt(h)
