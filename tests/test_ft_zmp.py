@@ -116,6 +116,7 @@ def test_cop_formula_against_point_forces():
     g_W = np.array([0.0, 0.0, -GRAVITY])
     P = {"right": [0.03, -0.12, 0.0], "left": [-0.05, 0.11, 0.0]}
     f_G = {"right": np.array([5.0, -3.0, 200.0]), "left": np.array([-8, 2.0, 120.0])}
+    readings = []
     for side in SIDES:
         X_WS = robot.ft_sensor_frame[side].CalcPoseInWorld(context)
         bodies = [
@@ -140,8 +141,8 @@ def test_cop_formula_against_point_forces():
             p_WCm - p_WSo, masses.sum() * g_W
         )
         R_SW = X_WS.rotation().inverse()
-        reading = np.concatenate([R_SW @ tau_W, R_SW @ f_W])
-        system.get_wrench_input_port(side).FixValue(system_context, reading)
+        readings += [R_SW @ tau_W, R_SW @ f_W]
+    system.get_wrenches_input_port().FixValue(system_context, np.concatenate(readings))
     system.ExecuteInitializationEvents(system_context)  # take a sample
     for side in SIDES:
         cop = system.get_cop_output_port(side).Eval(system_context)

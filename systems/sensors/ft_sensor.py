@@ -17,7 +17,6 @@ from pydrake.multibody.math import SpatialForce
 from pydrake.systems.framework import LeafSystem
 
 from zmpwalk.models.robot_file import SIDES
-from zmpwalk.systems.sensors.cached_outputs import DeclareCachedVectorOutputs
 from zmpwalk.systems.sensors.noise import (
     CounterGaussian,
     DeclareGaussianScratch,
@@ -77,7 +76,9 @@ class FootWrenchSensor(LeafSystem):
 
     Stateless (direct feedthrough): whoever reads it samples it, at the
     sample instants (``ZmpFromFootWrenches`` does, with the same period and
-    offset); between them the noise holds.
+    offset); between them the noise holds. ``wrenches`` is both readings,
+    [right (6); left (6)], in one port (the ZMP reads them in one call);
+    ``wrench_right`` and ``wrench_left`` are each one of them.
 
     .. pydrake_system::
 
@@ -85,6 +86,7 @@ class FootWrenchSensor(LeafSystem):
         input_ports:
         - reaction_forces
         output_ports:
+        - wrenches
         - wrench_right
         - wrench_left
 
@@ -107,46 +109,57 @@ class FootWrenchSensor(LeafSystem):
         std += [white_noise_std(params.force_noise_density, h)] * 3
         self._noise_std = np.array(std * 2)
         self._has_noise = bool(np.any(self._noise_std > 0.0))
-        self._bias = np.array([params.bias_right, params.bias_left], dtype=float)
+        self._bias = np.array([*params.bias_right, *params.bias_left], dtype=float)
         limit = [params.torque_limit] * 3 + [params.force_limit] * 3
-        self._limit = np.array(limit)
+        self._limit = np.array(limit * 2)
         self._reaction_forces_port = self.DeclareAbstractInputPort(
             "reaction_forces", AbstractValue.Make([SpatialForce()])
         )
         self._gaussian = DeclareGaussianScratch(self, params.seed, _FT_NOISE_STREAM, 12)
-        self._noise_table = np.zeros((0, 2, 6))
+        self._noise_table = np.zeros((0, 12))
         if self._has_noise and duration is not None:
             gaussian = CounterGaussian(params.seed, _FT_NOISE_STREAM, 12)
             count = self._sample_index(duration) + 1
-            normals = gaussian.draw_range(0, count).reshape(count, 2, 6)
-            self._noise_table = self._noise_std.reshape(2, 6) * normals
-        self._wrench_ports = DeclareCachedVectorOutputs(
-            self,
-            "foot_wrenches",
-            lambda: np.zeros((len(SIDES), 6)),
-            self._calc,
-            [(f"wrench_{s}", 6, lambda w, i=i: w[i]) for i, s in enumerate(SIDES)],
-            prerequisites={self.all_input_ports_ticket(), self.time_ticket()},
+            self._noise_table = self._noise_std * gaussian.draw_range(0, count)
+        depends = {self.all_input_ports_ticket(), self.time_ticket()}
+        self._wrenches_port = self.DeclareVectorOutputPort(
+            "wrenches", 12, self._calc, prerequisites_of_calc=depends
         )
+        self._wrench_ports = [
+            self.DeclareVectorOutputPort(
+                f"wrench_{side}",
+                6,
+                lambda context, out, i=i: out.SetFromVector(
+                    self._wrenches_port.Eval(context)[6 * i : 6 * i + 6]
+                ),
+                prerequisites_of_calc=depends,
+            )
+            for i, side in enumerate(SIDES)
+        ]
 
     def get_reaction_forces_input_port(self):
         return self._reaction_forces_port
 
+    def get_wrenches_output_port(self):
+        """[right (6); left (6)]: both readings."""
+        return self._wrenches_port
+
     def get_wrench_output_port(self, side):
         return self._wrench_ports[SIDES.index(side)]
 
-    def _calc(self, context, value):
-        wrenches = value.get_mutable_value()
+    def _calc(self, context, output):
+        wrenches = output.get_mutable_value()
         forces = self._reaction_forces_port.Eval(context)
-        for i, joint in enumerate(self._joint_indices):
-            np.subtract(self._bias[i], forces[joint].get_coeffs(), out=wrenches[i])
+        right, left = self._joint_indices
+        wrenches[:6] = forces[right].get_coeffs()
+        wrenches[6:] = forces[left].get_coeffs()
+        np.subtract(self._bias, wrenches, out=wrenches)
         if self._has_noise:
             k = self._sample_index(context.get_time())
             if k < len(self._noise_table):
                 wrenches += self._noise_table[k]
             else:
-                noise = self._gaussian.Eval(context).draw(k).reshape(2, 6)
-                wrenches += self._noise_std.reshape(2, 6) * noise
+                wrenches += self._noise_std * self._gaussian.Eval(context).draw(k)
         # np.minimum/maximum: np.clip costs several us.
         np.minimum(wrenches, self._limit, out=wrenches)
         np.maximum(wrenches, -self._limit, out=wrenches)

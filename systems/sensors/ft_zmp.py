@@ -75,8 +75,7 @@ class ZmpFromFootWrenches(LeafSystem):
 
         name: ZmpFromFootWrenches
         input_ports:
-        - wrench_right
-        - wrench_left
+        - wrenches
         - body_poses
         output_ports:
         - zmp_measured
@@ -85,9 +84,10 @@ class ZmpFromFootWrenches(LeafSystem):
         - cop_left
         - foot_normal_forces
 
-    zmp_measured, cop_right, cop_left: [x, y] in world, m. zmp_valid: [1.0] or
-    [0.0]. foot_normal_forces: [right, left] ground normal force on each foot,
-    N.
+    wrenches: the two sensors' readings, [right (6); left (6)]
+    (FootWrenchSensor's ``wrenches``). zmp_measured, cop_right, cop_left: [x,
+    y] in world, m. zmp_valid: [1.0] or [0.0]. foot_normal_forces: [right,
+    left] ground normal force on each foot, N.
 
     Args:
         plant: the finalized MultibodyPlant (read in the constructor only).
@@ -105,7 +105,7 @@ class ZmpFromFootWrenches(LeafSystem):
         context = plant.CreateDefaultContext()
         g_W = plant.gravity_field().gravity_vector()
         assert g_W[0] == 0.0 and g_W[1] == 0.0, "gravity must be along -z"
-        self._feet = []
+        bodies, rotations, points, weights = [], [], [], []
         for side in SIDES:
             frame = robot.ft_sensor_frame[side]
             X_WS = frame.CalcPoseInWorld(context)
@@ -122,19 +122,19 @@ class ZmpFromFootWrenches(LeafSystem):
             if not params.compensate_mass_below_sensor:
                 mass = 0.0
             X_BS = frame.GetFixedPoseInBodyFrame()
-            R_BS = X_BS.rotation().matrix()
-            p_BCm = X_BS.multiply(p_SCm)
-            self._feet.append(
-                (
-                    int(frame.body().index()),
-                    None if np.array_equal(R_BS, np.eye(3)) else R_BS,
-                    np.concatenate((X_BS.translation(), p_BCm)),
-                    -mass * g_W[2],  # m g, N
-                )
-            )
-        self._wrench_ports = [
-            self.DeclareVectorInputPort(f"wrench_{s}", 6) for s in SIDES
-        ]
+            bodies.append(int(frame.body().index()))
+            rotations.append(X_BS.rotation().matrix())
+            points.append([X_BS.translation(), X_BS.multiply(p_SCm)])
+            weights.append(-mass * g_W[2])  # m g, N
+        self._bodies = bodies
+        # R_BS^T per foot, to turn the readings' rows into body axes (None
+        # when both sensors are aligned with their bodies).
+        self._R_SB = None
+        if not all(np.array_equal(R, np.eye(3)) for R in rotations):
+            self._R_SB = np.array([R.T for R in rotations])
+        self._points_B = np.array(points)  # [foot, (p_BSo, p_BCm), xyz]
+        self._weights = weights
+        self._wrenches_port = self.DeclareVectorInputPort("wrenches", 12)
         self._body_poses_port = self.DeclareAbstractInputPort(
             "body_poses",
             AbstractValue.Make([plant.world_body().EvalPoseInWorld(context)]),
@@ -154,8 +154,8 @@ class ZmpFromFootWrenches(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period, offset, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
 
-    def get_wrench_input_port(self, side):
-        return self._wrench_ports[SIDES.index(side)]
+    def get_wrenches_input_port(self):
+        return self._wrenches_port
 
     def get_body_poses_input_port(self):
         return self._body_poses_port
@@ -177,20 +177,20 @@ class ZmpFromFootWrenches(LeafSystem):
         valid = state.get_mutable_value(self._valid)
         forces = state.get_mutable_value(self._forces)
         poses = self._body_poses_port.Eval(context)
+        wrenches = self._wrenches_port.Eval(context).reshape(2, 2, 3)
+        if self._R_SB is not None:
+            wrenches = wrenches @ self._R_SB
+        # One product per foot gives tau, f, p_BSo and p_BCm in world axes;
+        # then Python floats (numpy scalars would cost more than the math).
+        X_WB = np.array([poses[body].GetAsMatrix34() for body in self._bodies])
+        rows = np.concatenate((wrenches, self._points_B), axis=1)
+        world = (rows @ X_WB[:, :, :3].transpose(0, 2, 1)).tolist()
+        origins = X_WB[:, :, 3].tolist()
         N_x = N_y = f_z = 0.0
         x_mid = y_mid = 0.0
-        for i, (body, R_BS, points_B, weight) in enumerate(self._feet):
-            w = self._wrench_ports[i].Eval(context)
-            if R_BS is not None:
-                w = (w.reshape(2, 3) @ R_BS.T).ravel()
-            # One product gives tau, f, p_BSo and p_BCm in world axes, and the
-            # body's origin (Python floats: numpy scalars cost more than the
-            # product).
-            X_WB = poses[body].GetAsMatrix34()
-            rows = np.concatenate((w, points_B)).reshape(4, 3)
-            world = (rows @ X_WB[:, :3].T).tolist()
-            (tx, ty, _), (fx, fy, fz), p_BS, p_BCm = world
-            x0, y0, z0 = X_WB[:, 3].tolist()
+        for i, weight in enumerate(self._weights):
+            (tx, ty, _), (fx, fy, fz), p_BS, p_BCm = world[i]
+            x0, y0, z0 = origins[i]
             x, y, z = x0 + p_BS[0], y0 + p_BS[1], z0 + p_BS[2]
             # Ground wrench at So: add the weight of the parts below the sensor,
             # at p_SoCm = p_BCm - p_BSo.
@@ -247,9 +247,6 @@ def AddFootWrenchZmp(
         plant.get_reaction_forces_output_port(),
         sensor.get_reaction_forces_input_port(),
     )
-    for side in SIDES:
-        builder.Connect(
-            sensor.get_wrench_output_port(side), zmp.get_wrench_input_port(side)
-        )
+    builder.Connect(sensor.get_wrenches_output_port(), zmp.get_wrenches_input_port())
     builder.Connect(plant.get_body_poses_output_port(), zmp.get_body_poses_input_port())
     return sensor, zmp
