@@ -35,6 +35,7 @@ feet, and the hip attitude loop (Kaynov Sec. IV-B and IV-C, eq. 18).
   +-hip_limit.
 """
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from zmpwalk.models.robot_file import SIDES
@@ -96,7 +97,6 @@ class StabilizerJointCorrections(LeafSystem):
         super().__init__()
         if foot_share not in FOOT_SHARES:
             raise ValueError(f"foot_share must be one of {FOOT_SHARES}")
-        self._n = joint_count
         self._period = period
         self._rate = attitude_bandwidth * period
         self._start = attitude_start_time - 0.5 * period
@@ -104,11 +104,12 @@ class StabilizerJointCorrections(LeafSystem):
         self._full = foot_share == "full"
         self._all = foot_share == "all"
         signs = signs or {}
-        roles = ("ankle_pitch", "ankle_roll", "hip_pitch", "hip_roll")
-        self._joints = {
-            role: [(joints[(s, role)], float(signs.get((s, role), 1.0))) for s in SIDES]
-            for role in roles
-        }
+        # The corrected joints, side by side: [hip_roll, hip_pitch,
+        # ankle_pitch, ankle_roll] of each side, and their axes' signs.
+        roles = ("hip_roll", "hip_pitch", "ankle_pitch", "ankle_roll")
+        keys = [(side, role) for side in SIDES for role in roles]
+        self._indices = np.array([joints[key] for key in keys])
+        self._signs = np.array([float(signs.get(key, 1.0)) for key in keys])
         self._command_port = self.DeclareVectorInputPort("ankle_command", 2)
         self._shares_port = self.DeclareVectorInputPort("foot_shares", 2)
         self._attitude_port = self.DeclareVectorInputPort("trunk_roll_pitch", 2)
@@ -132,31 +133,32 @@ class StabilizerJointCorrections(LeafSystem):
         return self._correction_port
 
     def _Update(self, context, discrete_state):
-        n = self._n
-        out = discrete_state.get_mutable_vector(self._correction).get_mutable_value()
-        hips = discrete_state.get_mutable_vector(self._hips).get_mutable_value()
-        shares = tuple(float(w) for w in self._shares_port.Eval(context))
+        out = discrete_state.get_mutable_value(self._correction)
+        hips = discrete_state.get_mutable_value(self._hips)
+        w_r, w_l = self._shares_port.Eval(context).tolist()
         if self._full:
-            shares = tuple(min(1.0, 2.0 * w) for w in shares)
+            w_r, w_l = min(1.0, 2.0 * w_r), min(1.0, 2.0 * w_l)
         elif self._all:
-            shares = (1.0, 1.0)
+            w_r = w_l = 1.0
         limit = self._ankle_limit
         u_x, u_y = (
-            min(limit, max(-limit, float(u))) for u in self._command_port.Eval(context)
+            min(limit, max(-limit, u))
+            for u in self._command_port.Eval(context).tolist()
         )
-        out[:n] = 0.0
         if self._rate > 0.0 and context.get_time() >= self._start:
             limit = self._hip_limit
-            for i, angle in enumerate(self._attitude_port.Eval(context)):
-                hips[i] = min(limit, max(-limit, hips[i] + self._rate * float(angle)))
-        joints = self._joints
-        for i, w in enumerate(shares):
-            for role, value in (
-                ("hip_roll", hips[0]),
-                ("hip_pitch", hips[1]),
-                ("ankle_pitch", -w * u_x),
-                ("ankle_roll", w * u_y),
-            ):
-                index, sign = joints[role][i]
-                out[index] = sign * value
-        out[n:] = 0.0
+            for i, angle in enumerate(self._attitude_port.Eval(context).tolist()):
+                hips[i] = min(limit, max(-limit, hips[i] + self._rate * angle))
+        roll, pitch = hips.tolist()
+        values = [
+            roll,
+            pitch,
+            -w_r * u_x,
+            w_r * u_y,
+            roll,
+            pitch,
+            -w_l * u_x,
+            w_l * u_y,
+        ]
+        out[:] = 0.0
+        out[self._indices] = self._signs * values
