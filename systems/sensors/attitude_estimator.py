@@ -156,8 +156,8 @@ class AttitudeEstimator(LeafSystem):
 
     def _update(self, context, discrete_state):
         p = self._p
-        x = discrete_state.get_mutable_vector(self._filter_group).get_mutable_value()
-        b = discrete_state.get_mutable_vector(self._bias_group).get_mutable_value()
+        x = discrete_state.get_mutable_value(self._filter_group)
+        b = discrete_state.get_mutable_value(self._bias_group)
         w = self._gyro_port.Eval(context)
         f = self._accel_port.Eval(context)
         fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
@@ -168,11 +168,10 @@ class AttitudeEstimator(LeafSystem):
             if norm_f > 0.0:
                 vx, vy, vz = fx / norm_f, fy / norm_f, fz / norm_f
             x[0], x[1], x[2] = vx, vy, vz
-            attitude = discrete_state.get_mutable_vector(self._attitude_group)
-            attitude.SetAtIndex(0, math.atan2(vy, vz))
-            attitude.SetAtIndex(1, math.atan2(-vx, math.sqrt(vy * vy + vz * vz)))
-            rate = discrete_state.get_mutable_vector(self._rate_group)
-            rate.get_mutable_value()[:] = w - b
+            attitude = discrete_state.get_mutable_value(self._attitude_group)
+            attitude[0] = math.atan2(vy, vz)
+            attitude[1] = math.atan2(-vx, math.sqrt(vy * vy + vz * vz))
+            discrete_state.get_mutable_value(self._rate_group)[:] = w - b
             return
         aligning = x[6] < self._alignment_samples
         if aligning:
@@ -206,11 +205,10 @@ class AttitudeEstimator(LeafSystem):
             norm_v = math.sqrt(vx * vx + vy * vy + vz * vz)
             vx, vy, vz = vx / norm_v, vy / norm_v, vz / norm_v
         x[0], x[1], x[2] = vx, vy, vz
-        attitude = discrete_state.get_mutable_vector(self._attitude_group)
-        attitude.SetAtIndex(0, math.atan2(vy, vz))
-        attitude.SetAtIndex(1, math.atan2(-vx, math.sqrt(vy * vy + vz * vz)))
-        rate = discrete_state.get_mutable_vector(self._rate_group).get_mutable_value()
-        rate[:] = w - b
+        attitude = discrete_state.get_mutable_value(self._attitude_group)
+        attitude[0] = math.atan2(vy, vz)
+        attitude[1] = math.atan2(-vx, math.sqrt(vy * vy + vz * vz))
+        discrete_state.get_mutable_value(self._rate_group)[:] = w - b
 
 
 @dataclasses.dataclass
