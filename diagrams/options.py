@@ -7,6 +7,7 @@ them. A run writes the options it ran with as ``options.yaml`` beside its
 results, and ``zmpwalk walk --options FILE`` reads such a file back.
 """
 
+import dataclasses
 from pathlib import Path
 
 import yaml
@@ -25,7 +26,8 @@ def load_options(path: str | Path, defaults):
     A field the schema lacks is an error.
 
     Raises:
-        OptionsError: naming the file and the reason, in one line.
+        OptionsError: naming the file, the field (when a value is bad) and
+            the reason, in one line.
     """
     try:
         return yaml_load_typed(
@@ -34,7 +36,37 @@ def load_options(path: str | Path, defaults):
     except OSError as e:
         raise OptionsError(f"{path}: cannot read: {e.strerror}") from None
     except (RuntimeError, ValueError, TypeError, yaml.YAMLError) as e:
-        raise OptionsError(f"{path}: {' '.join(str(e).split())}") from None
+        reason = " ".join(str(e).split())
+        field = _bad_field(path, defaults)
+        where = f"field '{field}': " if field else ""
+        raise OptionsError(f"{path}: {where}{reason}") from None
+
+
+def _bad_field(path, defaults, data=None, prefix=""):
+    """The dotted name of the first field of the options file ``path`` whose
+    value ``yaml_load_typed`` refuses (its errors name no field), or None."""
+    if data is None:
+        try:
+            data = yaml.safe_load(Path(path).read_text())
+        except (OSError, yaml.YAMLError):
+            return None
+    if not isinstance(data, dict):
+        return None
+    for key, value in data.items():
+        try:
+            yaml_load_typed(
+                schema=type(defaults),
+                data=yaml.safe_dump({key: value}),
+                defaults=defaults,
+            )
+        except (RuntimeError, ValueError, TypeError):
+            inner = getattr(defaults, str(key), None)
+            if dataclasses.is_dataclass(inner) and isinstance(value, dict):
+                found = _bad_field(path, inner, value, f"{prefix}{key}.")
+                if found:
+                    return found
+            return f"{prefix}{key}"
+    return None
 
 
 def options_text(options) -> str:

@@ -411,6 +411,11 @@ def test_options_file_under_the_flags_names_the_folder(tmp_path):
     "args, needle",
     [
         (["walk", "--options", "FILE"], "['bogus'] were unknown"),
+        (["walk", "--options", "FILE:seed: banana"], "field 'seed': invalid literal"),
+        (
+            ["walk", "--options", "FILE:imu_noise:\n  gyro_limit: fast"],
+            "field 'imu_noise.gyro_limit': could not convert",
+        ),
         (["balance", "--options", "FILE"], "excite must be 'ankle', 'hip', 'zmp-step'"),
         (
             ["balance", "--excite", "hip", "--frequency-hz", "1"],
@@ -420,12 +425,15 @@ def test_options_file_under_the_flags_names_the_folder(tmp_path):
     ],
 )
 def test_bad_options_are_one_line_exit_2(args, needle, tmp_path, capsys):
-    """An options file with an unknown field or a bad value, a missing file,
-    and balance without a required figure and no file: exit 2, one line,
-    before any simulation."""
+    """An options file with an unknown field or a bad value (named, nested
+    too), a missing file, and balance without a required figure and no
+    file: exit 2, one line, before any simulation."""
     bad = tmp_path / "bad.yaml"
     bad.write_text("excite: knee\n" if args[0] == "balance" else "bogus: 1\n")
-    argv = [str(bad) if a == "FILE" else a for a in args]
+    for a in args:  # FILE:TEXT writes TEXT into the file
+        if a.startswith("FILE:"):
+            bad.write_text(a[len("FILE:") :] + "\n")
+    argv = [str(bad) if a.startswith("FILE") else a for a in args]
     assert main([*argv, "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and needle in err[0]
