@@ -250,25 +250,20 @@ def test_hydroelastic_box_statics(push, ground_height):
     assert out["feet"][0] == pytest.approx(out["force"], abs=1e-9)
 
 
-def test_base_contact_wrench_zmp_is_the_contact_results_zmp():
-    """The humanoid dropped onto its feet in its walking posture under a
-    40 N forward push on the trunk (it lands, sways and leans): at every
-    1 ms step the ZMP from the pelvis's six generalized contact forces, with
-    the moment taken where the pelvis was when the step started (p - h v),
-    is the contact results' ZMP to 1e-9 m; taken at the logged pelvis
-    position it is off by more than 1e-5 m while the pelvis moves."""
-    h = 1e-3
-    q, X_WPelvis = walking_posture("humanoid")
-    parts = MakeHumanoidPlant("humanoid", time_step=h)
-    builder, plant, robot = parts.builder, parts.plant, parts.robot
-    hold = builder.AddSystem(ConstantVectorSource(np.concatenate([q, 0 * q])))
+def _pushed_run(builder, plant, robot, desired_state, trunk, push, set_posture, T):
+    """Holds ``robot`` (in ``builder``) at ``desired_state`` under the
+    constant world force ``push`` (N) on ``trunk``, from the posture
+    ``set_posture(plant_context)`` sets, for ``T`` s, logging at every 1 ms
+    step. Returns (contact results' zmp, its valid flag, the generalized
+    contact forces, the plant state), one row per step."""
+    hold = builder.AddSystem(ConstantVectorSource(desired_state))
     builder.Connect(
         hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
     )
-    push = ExternallyAppliedSpatialForce()
-    push.body_index = robot.trunk.index()
-    push.F_Bq_W = SpatialForce([0, 0, 0], [40.0, 0.0, 0.0])
-    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make([push])))
+    force = ExternallyAppliedSpatialForce()
+    force.body_index = trunk.index()
+    force.F_Bq_W = SpatialForce([0, 0, 0], push)
+    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make([force])))
     builder.Connect(
         source.get_output_port(), plant.get_applied_spatial_force_input_port()
     )
@@ -279,14 +274,35 @@ def test_base_contact_wrench_zmp_is_the_contact_results_zmp():
         plant.get_generalized_contact_forces_output_port(robot.model_instance),
         plant.get_state_output_port(),
     )
-    loggers = [LogVectorOutput(port, builder, h) for port in ports]
+    loggers = [LogVectorOutput(port, builder, plant.time_step()) for port in ports]
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()
-    SetHumanoidPosture(
-        plant, plant.GetMyMutableContextFromRoot(root), robot, q, X_WPelvis
+    set_posture(plant.GetMyMutableContextFromRoot(root))
+    simulator.AdvanceTo(T)
+    return tuple(log.FindLog(root).data().T for log in loggers)
+
+
+def test_base_contact_wrench_zmp_is_the_contact_results_zmp():
+    """The humanoid dropped onto its feet in its walking posture under a
+    40 N forward push on the trunk (it lands, sways and leans): at every
+    1 ms step the ZMP from the pelvis's six generalized contact forces, with
+    the moment taken where the pelvis was when the step started (p - h v),
+    is the contact results' ZMP to 1e-9 m; taken at the logged pelvis
+    position it is off by more than 1e-5 m while the pelvis moves."""
+    h = 1e-3
+    q, X_WPelvis = walking_posture("humanoid")
+    parts = MakeHumanoidPlant("humanoid", time_step=h)
+    plant, robot = parts.plant, parts.robot
+    zmp, valid, forces, state = _pushed_run(
+        parts.builder,
+        plant,
+        robot,
+        np.concatenate([q, 0 * q]),
+        robot.trunk,
+        [40.0, 0.0, 0.0],
+        lambda c: SetHumanoidPosture(plant, c, robot, q, X_WPelvis),
+        0.6,
     )
-    simulator.AdvanceTo(0.6)
-    zmp, valid, forces, state = (log.FindLog(root).data().T for log in loggers)
     joint = robot.floating_joint
     assert joint.velocity_start() == 0 and joint.position_start() == 0
     p, v = state[:, 4:7], state[:, plant.num_positions() + 3 :][:, :3]
@@ -308,30 +324,16 @@ def test_planar_base_contact_forces_zmp_is_the_contact_results_zmp():
     h = 1e-3
     builder, plant, _, robot = MakePlanar10Plant(h)
     posture = standing_posture(0.55, 0.10, -0.05, waist_x=0.0)
-    hold = builder.AddSystem(ConstantVectorSource(posture.desired_state()))
-    builder.Connect(
-        hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
+    zmp, valid, forces, state = _pushed_run(
+        builder,
+        plant,
+        robot,
+        posture.desired_state(),
+        plant.GetBodyByName(planar10.TRUNK_BODY),
+        [30.0, 0.0, 0.0],
+        lambda c: SetPlanar10Posture(plant, c, robot, posture),
+        0.5,
     )
-    push = ExternallyAppliedSpatialForce()
-    push.body_index = plant.GetBodyByName(planar10.TRUNK_BODY).index()
-    push.F_Bq_W = SpatialForce([0, 0, 0], [30.0, 0.0, 0.0])
-    source = builder.AddSystem(ConstantValueSource(AbstractValue.Make([push])))
-    builder.Connect(
-        source.get_output_port(), plant.get_applied_spatial_force_input_port()
-    )
-    truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
-    ports = (
-        truth.get_zmp_output_port(),
-        truth.get_zmp_valid_output_port(),
-        plant.get_generalized_contact_forces_output_port(robot.model_instance),
-        plant.get_state_output_port(),
-    )
-    loggers = [LogVectorOutput(port, builder, h) for port in ports]
-    simulator = Simulator(builder.Build())
-    root = simulator.get_mutable_context()
-    SetPlanar10Posture(plant, plant.GetMyMutableContextFromRoot(root), robot, posture)
-    simulator.AdvanceTo(0.5)
-    zmp, valid, forces, state = (log.FindLog(root).data().T for log in loggers)
     joint = robot.floating_joint
     assert joint.velocity_start() == 0 and joint.position_start() == 0
     p, v = state[:, :2], state[:, plant.num_positions() :][:, :2]
