@@ -64,6 +64,16 @@ class ChainPoses:
     R_Sole: np.ndarray
     p_Sole: np.ndarray
 
+    def rows(self, mask) -> "ChainPoses":
+        """The poses of the samples where the boolean ``mask`` (N,) holds."""
+        return ChainPoses(
+            self.R_F[:, mask],
+            self.R_M[:, mask],
+            self.p_F[:, mask],
+            self.R_Sole[mask],
+            self.p_Sole[mask],
+        )
+
 
 def rotation_log(R) -> np.ndarray:
     """(N, 3) rotation vectors (axis times angle, rad) of rotations (N, 3, 3)."""

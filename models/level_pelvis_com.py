@@ -133,8 +133,10 @@ class LevelPelvisCom:
         """{side: ChainPoses} of leg angles q_legs (N, 12, as ``Calc``)."""
         q_legs = np.asarray(q_legs, dtype=float)
         return {
-            side: chain.poses(q_legs[:, 6 * s : 6 * s + 6][:, chain.chain_to_role])
-            for s, (side, chain) in enumerate(self.chains.items())
+            side: self.chains[side].poses(
+                q_legs[:, 6 * s : 6 * s + 6][:, self.chains[side].chain_to_role]
+            )
+            for s, side in enumerate(SIDES)
         }
 
     def com_in_pelvis(self, poses) -> np.ndarray:
@@ -172,15 +174,24 @@ class LevelPelvisCom:
         world origin, world axes, for leg angles and rates q_legs, v_legs
         (N, 12; as ``Calc``; rad, rad/s) and the level pelvis's position and
         velocity p_WPelvis, v_WPelvis (N, 3) (m, m/s)."""
+        return self._momentum(self.leg_poses(q_legs), v_legs, p_WPelvis, v_WPelvis)
+
+    def CalcComAndMomentum(self, q_legs, v_legs, p_WPelvis, v_WPelvis):
+        """(``Calc``, ``CalcMomentum``) of the same samples, the legs' poses
+        computed once."""
+        poses = self.leg_poses(q_legs)
+        p_WCom = np.asarray(p_WPelvis, dtype=float) + self.com_in_pelvis(poses)
+        return p_WCom, self._momentum(poses, v_legs, p_WPelvis, v_WPelvis)
+
+    def _momentum(self, leg_poses, v_legs, p_WPelvis, v_WPelvis) -> np.ndarray:
         p_WPelvis = np.asarray(p_WPelvis, dtype=float)
         v_WPelvis = np.asarray(v_WPelvis, dtype=float)
         p_WC0 = p_WPelvis + self._pelvis_com
         L = self._pelvis_mass * np.cross(p_WC0, v_WPelvis)
         P = self._pelvis_mass * v_WPelvis
         for s, side in enumerate(SIDES):
-            chain = self.chains[side]
+            chain, poses = self.chains[side], leg_poses[side]
             order = chain.chain_to_role
-            poses = chain.poses(np.asarray(q_legs)[:, 6 * s : 6 * s + 6][:, order])
             qd = np.asarray(v_legs)[:, 6 * s : 6 * s + 6][:, order].T  # (6, N)
             twist = (
                 np.einsum("knij,kj->kni", poses.R_F, chain.axes, optimize=True)

@@ -19,7 +19,6 @@ The pattern knows only the *nominal* robot (its robot file without the
 simulated model error: trunk CoM offset, payload).
 """
 
-import dataclasses
 import functools
 
 import numpy as np
@@ -151,7 +150,7 @@ class HumanoidCentroidalIk:
             if not going.any():
                 self._check_limits(q)
                 return q
-            todo, poses = todo[going], {s: _rows(p, going) for s, p in poses.items()}
+            todo, poses = todo[going], {s: p.rows(going) for s, p in poses.items()}
             C = self._com.com_jacobian(poses)
             A, b = np.broadcast_to(np.eye(3), (len(todo), 3, 3)), e_com[going]
             steps = {}
@@ -198,12 +197,12 @@ class HumanoidCentroidalIk:
         floating = self.robot.floating_joint.velocity_start()
         legs = [j.velocity_start() for j in self.robot.leg_joints]
         pelvis = slice(self._pelvis_start + 4, self._pelvis_start + 7)
-        q_legs = q[:, self._leg_starts]
-        p_WCom = self._com.Calc(q_legs, q[:, pelvis])
-        momentum = self._com.CalcMomentum(
-            q_legs, v[:, legs], q[:, pelvis], v[:, floating + 3 : floating + 6]
+        return self._com.CalcComAndMomentum(
+            q[:, self._leg_starts],
+            v[:, legs],
+            q[:, pelvis],
+            v[:, floating + 3 : floating + 6],
         )
-        return p_WCom, momentum
 
     def Solve(self, context, p_WCom, p_WFeet, p_PelvisCom_guess, q_guess=None):
         """Leg angles putting the model's CoM at p_WCom (3) and the foot frames
@@ -331,15 +330,3 @@ class HumanoidPattern(LeafSystem):
         state[12:] = (q - q_previous) / self._period
         new_pelvis = discrete_state.get_mutable_vector(self._pelvis_state)
         new_pelvis.SetFromVector(np.concatenate([p_WPelvis, p_WCom - p_WPelvis]))
-
-
-def _rows(poses, rows):
-    """The ChainPoses of the samples ``rows`` (a boolean mask)."""
-    return dataclasses.replace(
-        poses,
-        R_F=poses.R_F[:, rows],
-        R_M=poses.R_M[:, rows],
-        p_F=poses.p_F[:, rows],
-        R_Sole=poses.R_Sole[rows],
-        p_Sole=poses.p_Sole[rows],
-    )

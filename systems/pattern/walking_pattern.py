@@ -196,13 +196,14 @@ def PlanWalkingPattern(
     feet = sample_feet(reference.schedule, t, options.clearance)
     window = walking_window(reference.schedule, t)
 
-    last = []  # each correction's IK starts from the last one's motion
+    last = None  # each correction's IK starts from the last one's motion
 
     def solve_motion(pattern):
+        nonlocal last
         p_WCom = np.column_stack([pattern.com, np.full(len(t), com_height)])
-        q_guess = last[-1].q if last else None
-        last[:] = [SolveWholeBodyMotion(ik, t, p_WCom, feet, q_guess)]
-        return last[0]
+        q_guess = None if last is None else last.q
+        last = SolveWholeBodyMotion(ik, t, p_WCom, feet, q_guess)
+        return last
 
     generate = sampled_generator(
         options.generator, dt, com_height, gravity, options.preview
