@@ -32,7 +32,10 @@ from zmpwalk.systems.control.stabilizer import (
     DesignDecoupledStabilizer,
 )
 from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
-from zmpwalk.systems.sensors.contact_zmp import ZmpFromBaseContactWrench
+from zmpwalk.systems.sensors.contact_zmp import (
+    BasePositionAtStepStart,
+    ZmpFromBaseContactWrench,
+)
 from zmpwalk.systems.sensors.fall_detector import (
     AddFallDetector,
     QuaternionBaseTrunkPose,
@@ -296,11 +299,9 @@ def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
     # [qw, qx, qy, qz, x, y, z] and [w (3), v (3)] of the floating joint.
     p_start = joint.position_start() + 4
     v_start = plant.num_positions() + joint.velocity_start() + 3
-    p_WPelvis = state[p_start : p_start + 3].T
-    if plant.has_sampled_output_ports():
-        # The forces of the last step, taken at the posture it started from.
-        v_WPelvis = state[v_start : v_start + 3].T
-        p_WPelvis = p_WPelvis - plant.time_step() * v_WPelvis
+    p_WPelvis = BasePositionAtStepStart(
+        plant, state[p_start : p_start + 3].T, state[v_start : v_start + 3].T
+    )
     return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 

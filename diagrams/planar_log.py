@@ -28,7 +28,10 @@ from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,
     ContactScheduleVector,
 )
-from zmpwalk.systems.sensors.contact_zmp import ZmpFromPlanarBaseContactForces
+from zmpwalk.systems.sensors.contact_zmp import (
+    BasePositionAtStepStart,
+    ZmpFromPlanarBaseContactForces,
+)
 
 
 def planar_feet(robot):
@@ -42,7 +45,7 @@ def planar_true_zmp(h, logs):
     of the logs (name -> SignalSamples) of the walk ``h``:
     ``contact_zmp.ZmpFromPlanarBaseContactForces`` of the contact forces on
     the planar base, at the trunk's origin where the step that computed them
-    started (``humanoid_loop.true_zmp`` says why)."""
+    started (``contact_zmp.BasePositionAtStepStart``)."""
     plant, robot = h.plant, h.robot
     instance, joint = robot.model_instance, robot.floating_joint
 
@@ -58,10 +61,11 @@ def planar_true_zmp(h, logs):
     )
     state = logs["state"].data()
     forces = logs["contact_forces"].data()[v_start : v_start + 3].T
-    p_WMo = state[q_start : q_start + 2].T  # [x, z]
-    if plant.has_sampled_output_ports():
-        v_WMo = state[len(q_rows) + v_start :][:2].T
-        p_WMo = p_WMo - plant.time_step() * v_WMo
+    p_WMo = BasePositionAtStepStart(  # [x, z]
+        plant,
+        state[q_start : q_start + 2].T,
+        state[len(q_rows) + v_start :][:2].T,
+    )
     zmp, valid = ZmpFromPlanarBaseContactForces(forces, p_WMo)
     return zmp[:, 0], valid
 
@@ -110,10 +114,10 @@ def joint_errors(h, t, state) -> np.ndarray:
 
 def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
     """The WalkResult of a planar10 walk of ``scenario`` on the diagram ``h``
-    (PlanarWalkHandles): ``logs`` name -> SignalSamples, when the robot fell (s,
-    or None), the simulated time (s), ``times`` (wall, CPU) seconds the simulation took
-    (the CPU time of this process, which other loads on the machine change
-    less) and the replay's HTML or None."""
+    (PlanarWalkHandles): ``logs`` name -> SignalSamples, when the robot fell
+    (s, or None), the simulated time (s), ``times`` (wall, CPU) seconds the
+    simulation took (the CPU time of this process, which other loads on the
+    machine change less) and the replay's HTML or None."""
     t = logs["state"].sample_times()
     state = logs["state"].data().T
     plant, robot = h.plant, h.robot

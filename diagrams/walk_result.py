@@ -68,8 +68,8 @@ def com_and_velocity(plant, context):
 def run_with_progress(simulator: Simulator, end_time: float, label: str, quiet=False):
     """Advances to ``end_time`` in slices, showing the simulated time, the
     wall time and an ETA on one line (``progress.ProgressLine``); stops early
-    when the diagram ends the simulation (a FallDetector
-    does when the robot falls). Returns (simulated time, wall s)."""
+    when the diagram ends the simulation (a FallDetector does when the robot
+    falls). Returns (simulated time, wall s)."""
     progress = ProgressLine(label, quiet=quiet)
     slices = np.linspace(0.0, end_time, 21)[1:]
     try:

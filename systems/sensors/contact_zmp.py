@@ -1,6 +1,7 @@
 """The ZMP and the ground normal forces from the plant's contact results: the
-ground truth the F/T estimate (systems/sensors/ft_zmp.py) is checked against,
-and planar10's measured ZMP.
+ground truth the F/T estimate (systems/sensors/ft_zmp.py) is checked
+against. ``ContactZmp`` computes it in a diagram; the walks compute it after
+the run from logged forces (``ZmpFromBaseContactWrench`` below).
 
 The ground reaction on the robot is summed over its contacts with the world:
 its normal force F_z and its moment N about O = (0, 0, z_ground). On the flat
@@ -210,6 +211,16 @@ def ZmpFromBaseContactWrench(
     zmp = np.stack([-N[:, 1] / f_z, N[:, 0] / f_z], axis=1)
     zmp[~valid] = 0.0
     return zmp, valid
+
+
+def BasePositionAtStepStart(plant, p_WBo, v_WBo):
+    """Where the base's origin was when ``plant`` computed the contact forces
+    its output ports hold, from its logged position and velocity (n, k):
+    with sampled ports the forces of the last step, at the configuration it
+    started from, p - h v (module docstring); with live ports p itself."""
+    if plant.has_sampled_output_ports():
+        return p_WBo - plant.time_step() * v_WBo
+    return p_WBo
 
 
 def ZmpFromPlanarBaseContactForces(
