@@ -21,10 +21,11 @@ plant alone, and what a walk costs besides its simulation.
   groups added (their outputs unused): the ankle F/T sensors and their ZMP;
   the IMU (Drake's gyroscope and accelerometer, integrated every plant
   step, the noise model and the attitude filter, without the walk's
-  planned-acceleration subtraction); the fall detector. Each
-  group's cost is its CPU time per simulated second over the bare plant's,
-  the least of ``REPEATS`` interleaved runs; the walk's own figure (its stabilizer, the
-  pattern sources, the logs, and all of the above) is measured the same way.
+  planned-acceleration subtraction); the fall detector. Each group's cost
+  is its CPU time per simulated second over the bare plant's, the least of
+  ``REPEATS`` runs; the walk's own figure (its stabilizer, the pattern
+  sources, the logs, and all of the above) is measured the same way, its
+  runs interleaved with the replays'.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
@@ -245,14 +246,20 @@ def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
     walk = []
-    for _ in range(REPEATS):
+
+    def time_walk():
         run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
         walk.append(cpu / run.simulated)
+        return run
+
+    run = time_walk()  # its log gives the references the plant replays
     log = run.logs["desired_state"]
     references = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
     costs = {name: [] for name in variants}
-    for _ in range(REPEATS):
+    for repeat in range(REPEATS):
+        if repeat > 0:
+            time_walk()
         for name, add in variants.items():
             builder = DiagramBuilder()
             parts = AddHumanoidPlant(builder, h.options)
