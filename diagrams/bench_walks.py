@@ -156,22 +156,27 @@ def humanoid_walk_against_plant(
     for _ in range(repeats):
         run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
         walks.append({"simulated_s": run.simulated, "wall_s": run.wall, "cpu_s": cpu})
-        log = run.logs["desired_state"]
-        builder = DiagramBuilder()
-        parts = AddHumanoidPlant(builder, h.options)
-        replays.append(
-            _replay(
-                builder,
-                parts.plant,
-                parts.robot,
-                PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
-                lambda c, p=parts: SetHumanoidPosture(
-                    p.plant, c, p.robot, h.q0, h.X_WPelvis0
-                ),
-                run.simulated,
-            )
-        )
+        replays.append(_humanoid_replay(h, run))
     return _against(_least(walks), _least(replays), options.plant.time_step)
+
+
+def _humanoid_replay(h, run, add_sensors=None) -> dict:
+    """``_replay`` of the plant of the humanoid walk ``h`` (with
+    ``add_sensors(builder, HumanoidPlant)`` if given) replaying the desired
+    state of its ``run`` (the log, a first-order hold) from its posture."""
+    log = run.logs["desired_state"]
+    builder = DiagramBuilder()
+    parts = AddHumanoidPlant(builder, h.options)
+    if add_sensors is not None:
+        add_sensors(builder, parts)
+    return _replay(
+        builder,
+        parts.plant,
+        parts.robot,
+        PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
+        lambda c: SetHumanoidPosture(parts.plant, c, parts.robot, h.q0, h.X_WPelvis0),
+        run.simulated,
+    )
 
 
 def planar_walk_against_plant(
@@ -253,28 +258,13 @@ def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
         return run
 
     run = time_walk()  # its log gives the references the plant replays
-    log = run.logs["desired_state"]
-    references = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
     costs = {name: [] for name in variants}
     for repeat in range(REPEATS):
         if repeat > 0:
             time_walk()
         for name, add in variants.items():
-            builder = DiagramBuilder()
-            parts = AddHumanoidPlant(builder, h.options)
-            if add is not None:
-                add(builder, parts)
-            replay = _replay(
-                builder,
-                parts.plant,
-                parts.robot,
-                references,
-                lambda c, p=parts: SetHumanoidPosture(
-                    p.plant, c, p.robot, h.q0, h.X_WPelvis0
-                ),
-                run.simulated,
-            )
+            replay = _humanoid_replay(h, run, add)
             costs[name].append(replay["cpu_s"] / run.simulated)
     best = {name: 1e3 * min(values) for name, values in costs.items()}
     out = {"plant_alone": best["plant_alone"], "walk": 1e3 * min(walk)}
