@@ -321,8 +321,10 @@ def _walk_tables(results: dict) -> list[str]:
         f"| in all (a fresh process less its simulation) | {g(o['total_s'])} s |",
         f"| imports | {g(o['imports_s'])} s |",
         f"| diagram build (the pattern planned) | {g(o['build_s'])} s |",
-        f"| diagram build, metrics and figure | {g(o['build_and_post_run_s'])} s |",
-        f"| files (log.csv, walk.png, replay.html, options.yaml, metrics.json) "
-        f"| {g(o['files_s'])} s |",
+        f"| diagram build and metrics | {g(o['build_and_metrics_s'])} s |",
+        f"| files (log.csv, walk.png, replay.html, options.yaml, metrics.json), "
+        f"the figure drawn in this process | {g(o['files_s'])} s |",
+        f"| the same, the figure drawn by the painter process "
+        f"(`zmpwalk walk`'s way) | {g(o['files_painted_s'])} s |",
     ]
     return lines

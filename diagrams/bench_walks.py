@@ -29,9 +29,10 @@ plant alone, and what a walk costs besides its simulation.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
-  diagram build (the pattern planned) and the post-run work: the metrics
-  and the figure, then the files (log.csv, walk.png, replay.html,
-  options.yaml, metrics.json).
+  diagram build (the pattern planned) and the metrics, then the files
+  (log.csv, walk.png, replay.html, options.yaml, metrics.json), the figure
+  drawn by a ``painter.Painter`` as ``zmpwalk walk`` draws it, and again in
+  this process.
 """
 
 import dataclasses
@@ -53,6 +54,7 @@ from zmpwalk.diagrams.humanoid_walk import (
     MakeHumanoidWalkDiagram,
     simulate_humanoid_walk,
 )
+from zmpwalk.diagrams.painter import Painter
 from zmpwalk.diagrams.planar_walk import (
     MakePlanarWalkDiagram,
     PlanarWalkOptions,
@@ -285,8 +287,10 @@ def walk_overhead() -> dict:
     """The overhead of a walk (module docstring), in seconds: ``total``
     (a fresh ``zmpwalk walk`` less its simulation), and its parts:
     ``imports`` (a fresh interpreter), ``build`` (alone),
-    ``build_and_post_run`` (a walk in this process less its simulation: the
-    build, the metrics and the figure, timed in one call) and ``files``."""
+    ``build_and_metrics`` (a walk in this process less its simulation,
+    timed in one call), and the files: ``files_painted`` as ``zmpwalk walk``
+    writes them, the figure drawn by a Painter started before the walk, and
+    ``files`` with the figure drawn in this process."""
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "walk"
         command = ["-m", "zmpwalk.diagrams.cli", "walk", SCENARIO, "--out", str(out)]
@@ -295,12 +299,17 @@ def walk_overhead() -> dict:
         imports = _fresh_interpreter(["-c", WALK_IMPORTS])
         scenario = load_scenario(SCENARIO)
         _, build, _ = _timed(lambda: MakeHumanoidWalkDiagram(scenario))
-        result, whole, _ = _timed(lambda: simulate_humanoid_walk(scenario))
+        with Painter() as painter:
+            result, whole, _ = _timed(lambda: simulate_humanoid_walk(scenario))
+            _, painted, _ = _timed(
+                lambda: write_walk_result(Path(folder) / "painted", result, painter)
+            )
         _, files, _ = _timed(lambda: write_walk_result(Path(folder) / "again", result))
     return {
         "total_s": total - simulated,
         "imports_s": imports,
         "build_s": build,
-        "build_and_post_run_s": whole - result.metrics["wall_time_s"],
+        "build_and_metrics_s": whole - result.metrics["wall_time_s"],
         "files_s": files,
+        "files_painted_s": painted,
     }

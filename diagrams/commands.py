@@ -12,6 +12,7 @@ from zmpwalk.diagrams.command_options import (
     walk_options,
     walk_scenario,
 )
+from zmpwalk.diagrams.painter import Painter
 from zmpwalk.diagrams.results import check_replaceable, significant
 from zmpwalk.systems.planning.scenario import load_scenario
 
@@ -73,11 +74,11 @@ BALANCE_SUMMARY = (
 )
 
 
-def _finish_walk(result, out: Path, meshcat, keys=WALK_SUMMARY) -> int:
+def _finish_walk(result, out: Path, meshcat, painter, keys=WALK_SUMMARY) -> int:
     from zmpwalk.diagrams.replay import serve_until_enter
     from zmpwalk.diagrams.walk_result import write_walk_result
 
-    write_walk_result(out, result)
+    write_walk_result(out, result, painter)
     m = result.metrics
     if m["fell"]:
         print(f"the robot FELL at t = {m['fall_time']:.2f} s")
@@ -117,15 +118,16 @@ def walk(args) -> int:
     options, _ = walk_options(args)
     out = _out_dir(args)
     meshcat = _live_meshcat(args)
-    if args.robot == "planar10":
-        from zmpwalk.diagrams.planar_walk import simulate_planar_walk
+    with Painter() as painter:
+        if args.robot == "planar10":
+            from zmpwalk.diagrams.planar_walk import simulate_planar_walk
 
-        result = simulate_planar_walk(scenario, options, meshcat)
-    else:
-        from zmpwalk.diagrams.humanoid_walk import simulate_humanoid_walk
+            result = simulate_planar_walk(scenario, options, meshcat)
+        else:
+            from zmpwalk.diagrams.humanoid_walk import simulate_humanoid_walk
 
-        result = simulate_humanoid_walk(scenario, options, meshcat)
-    return _finish_walk(result, out, meshcat)
+            result = simulate_humanoid_walk(scenario, options, meshcat)
+        return _finish_walk(result, out, meshcat, painter)
 
 
 def balance(args) -> int:
@@ -134,8 +136,9 @@ def balance(args) -> int:
     options, _ = balance_options(args)
     out = _out_dir(args)
     meshcat = _live_meshcat(args)
-    result = simulate_balance(options, meshcat)
-    return _finish_walk(result, out, meshcat, BALANCE_SUMMARY)
+    with Painter() as painter:
+        result = simulate_balance(options, meshcat)
+        return _finish_walk(result, out, meshcat, painter, BALANCE_SUMMARY)
 
 
 def bench(args) -> int:

@@ -10,11 +10,15 @@ the other way (the non-minimum-phase undershoot), as ``zmp_step_figures``
 measures them on the loop's linear model (``design_metrics``).
 """
 
+from functools import partial
+
 import numpy as np
 
 from zmpwalk.diagrams.humanoid_log import columns_and_metrics, design_metrics
 from zmpwalk.diagrams.humanoid_loop import fell_first
 from zmpwalk.diagrams.humanoid_options import stabilizer_on, standing_time
+from zmpwalk.diagrams.humanoid_plots import balance_figure
+from zmpwalk.diagrams.painter import LazyFigures
 from zmpwalk.diagrams.walk_result import WalkResult
 from zmpwalk.systems.control.ankle_zmp_lqr import zmp_step_figures
 from zmpwalk.systems.disturbance.push import push_force_columns, push_metrics
@@ -37,8 +41,6 @@ def _step_metrics(t, zmp_x, start, amplitude) -> dict:
 def balance_result(h, run) -> WalkResult:
     """The WalkResult of a static test's run (HumanoidRun) of the diagram
     ``h`` (HumanoidBalanceHandles)."""
-    from zmpwalk.diagrams.humanoid_plots import balance_figure
-
     options = h.options
     columns, metrics = columns_and_metrics(h, run, standing_time(options))
     t = np.asarray(columns["t"])
@@ -95,7 +97,8 @@ def balance_result(h, run) -> WalkResult:
             f"Fig. {figure_number}: {options.amplitude_deg} deg {options.excite} "
             f"excitation at {options.frequency_hz} Hz, stabilizer {stabilizer}"
         )
-    figure = balance_figure(
+    figure = partial(
+        balance_figure,
         columns,
         options.excite,
         excitation_deg,
@@ -107,7 +110,7 @@ def balance_result(h, run) -> WalkResult:
     return WalkResult(
         columns,
         fell_first(metrics),
-        {"balance.png": figure},
+        LazyFigures({"balance.png": figure}),
         run.replay_html,
         options,
     )

@@ -12,6 +12,7 @@ align (``humanoid_loop``).
 """
 
 import dataclasses
+from functools import partial
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
@@ -35,7 +36,9 @@ from zmpwalk.diagrams.humanoid_options import (
     stabilizer_on,
     standing_time,
 )
+from zmpwalk.diagrams.humanoid_plots import walk_figure
 from zmpwalk.diagrams.options import OptionsError
+from zmpwalk.diagrams.painter import LazyFigures
 from zmpwalk.diagrams.replay import replay_recorder
 from zmpwalk.diagrams.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
@@ -279,8 +282,6 @@ def simulate_humanoid_walk(
     metrics, ``walk.png`` (Kaynov Figs. 11 and 12), the Meshcat replay and
     the options.
     """
-    from zmpwalk.diagrams.humanoid_plots import walk_figure
-
     options = options or HumanoidWalkOptions()
     if meshcat is None and options.record:
         meshcat = replay_recorder()
@@ -302,11 +303,20 @@ def simulate_humanoid_walk(
     metrics["multibody_zmp_rms_error_uncorrected_m"] = h.pattern.uncorrected_rms_error
     metrics.update(push_metrics(options.pushes, h.schedule))
     columns.update(push_force_columns(options.pushes, columns["t"]))
-    figure = walk_figure(
-        columns, h.schedule, scenario.name, fall_time, standing_time(options)
+    figure = partial(
+        walk_figure,
+        columns,
+        h.schedule,
+        scenario.name,
+        fall_time,
+        standing_time(options),
     )
     return WalkResult(
-        columns, fell_first(metrics), {"walk.png": figure}, run.replay_html, h.options
+        columns,
+        fell_first(metrics),
+        LazyFigures({"walk.png": figure}),
+        run.replay_html,
+        h.options,
     )
 
 

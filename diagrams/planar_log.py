@@ -9,8 +9,11 @@ split into the walking window (first lift-off to last touchdown) and the
 standing parts (``walk_metrics``).
 """
 
+from functools import partial
+
 import numpy as np
 
+from zmpwalk.diagrams.painter import LazyFigures
 from zmpwalk.diagrams.planar_disturbance import stance_knee_error
 from zmpwalk.diagrams.walk_metrics import (
     accel_jumps,
@@ -18,6 +21,7 @@ from zmpwalk.diagrams.walk_metrics import (
     support_margin_metrics,
     zmp_tracking_metrics,
 )
+from zmpwalk.diagrams.walk_plots import planar_walk_figure
 from zmpwalk.diagrams.walk_result import WalkResult, com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_interval_margin
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE_CORNERS_F
@@ -216,13 +220,9 @@ def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
         "realtime_factor": simulated / times[0],
         "cpu_realtime_factor": simulated / times[1],
     }
-    # Only here: matplotlib costs 0.4 s to import, which a walk's parser
-    # (its flags' defaults) would pay otherwise.
-    from zmpwalk.diagrams.walk_plots import planar_walk_figure
-
-    figures = {
-        "walk.png": planar_walk_figure(
-            scenario, planner, columns, h.plan.schedule, fall_time
-        )
-    }
-    return WalkResult(columns, metrics, figures, replay, h.options)
+    figure = partial(
+        planar_walk_figure, scenario, planner, columns, h.plan.schedule, fall_time
+    )
+    return WalkResult(
+        columns, metrics, LazyFigures({"walk.png": figure}), replay, h.options
+    )

@@ -189,8 +189,11 @@ def write_table_csv(path: Path, rows: list[dict]) -> None:
     write_text(path, buffer.getvalue())
 
 
+FIGURE_DPI = 120
+
+
 def save_figure(figure, path: Path) -> None:
-    figure.savefig(path, dpi=120, format=Path(path).suffix.lstrip("."))
+    figure.savefig(path, dpi=FIGURE_DPI, format=Path(path).suffix.lstrip("."))
 
 
 def significant(value: float, digits: int = 4) -> str:

@@ -3,10 +3,12 @@
 
 The figures are ``matplotlib.figure.Figure`` objects made without pyplot, so
 a run leaves no open pyplot figure behind and picks no GUI backend.
+matplotlib is imported when a figure is made, not with this module: a job
+names its figure's recipe (``painter.LazyFigures``) without paying the 0.3 s
+import, which a Painter's process has already paid.
 """
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from zmpwalk.systems.planning.contact_schedule import DOUBLE
 
@@ -25,6 +27,8 @@ FALL_COLOR = "tab:red"
 def stacked_axes(width, height, rows):
     """A Figure (``width`` x ``height`` in) and its ``rows`` axes stacked
     with a shared x axis, inside the fixed MARGINS_IN."""
+    from matplotlib.figure import Figure
+
     figure = Figure(figsize=(width, height))
     m = MARGINS_IN
     figure.subplots_adjust(

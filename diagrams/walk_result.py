@@ -13,9 +13,9 @@ import numpy as np
 from pydrake.systems.analysis import Simulator, SimulatorStatus
 
 from zmpwalk.diagrams.options import OPTIONS_FILE, options_text
+from zmpwalk.diagrams.painter import Painter, save_figures
 from zmpwalk.diagrams.progress import ProgressLine
 from zmpwalk.diagrams.results import (
-    save_figure,
     staged_folder,
     write_csv,
     write_json,
@@ -28,7 +28,8 @@ class WalkResult:
     """Args:
     columns: the log, one array per column, ``t`` first (SI units, rad).
     metrics: the numbers of ``metrics.json`` (``fell`` among them).
-    figures: name -> matplotlib Figure, written as ``name``.
+    figures: name -> matplotlib Figure, written as ``name`` (a dict, or a
+        painter.LazyFigures, which draws each when it is first read).
     replay_html: Meshcat's self-contained replay, or None.
     options: the job's options dataclass as it ran, or None.
     """
@@ -44,17 +45,19 @@ class WalkResult:
         return bool(self.metrics.get("fell", False))
 
 
-def write_walk_result(out: Path, result: WalkResult) -> None:
-    """Writes the result into the folder ``out``, replacing it whole."""
+def write_walk_result(out: Path, result: WalkResult, painter: Painter | None = None):
+    """Writes the result into the folder ``out``, replacing it whole; its
+    figures are drawn by ``painter`` if given, while the rest is written."""
     with staged_folder(out) as stage:
+        save_figures(result.figures, stage, painter)
         write_csv(stage / "log.csv", result.columns)
-        for name, figure in result.figures.items():
-            save_figure(figure, stage / name)
         if result.replay_html is not None:
             write_text(stage / "replay.html", result.replay_html)
         if result.options is not None:
             write_text(stage / OPTIONS_FILE, options_text(result.options))
         write_json(stage / "metrics.json", result.metrics)
+        if painter is not None:
+            painter.wait()
 
 
 def com_and_velocity(plant, context):
