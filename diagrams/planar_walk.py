@@ -143,14 +143,14 @@ class PlanarWalkHandles:
     knee_window: KneeWindow | None = None
 
 
-def _AddPlanSources(builder, plan: SagittalPlan, t, com_height) -> dict:
-    """What the plan's system publishes, for the log, as C++ sources of its
-    samples at the control samples ``t`` (s): ``com_ref`` [x, y, z] (m, z
-    the CoG's height ``com_height``), ``com_v_ref`` and ``com_a_ref`` (its
-    rates, z rates 0), ``zmp_ref`` [x, y] (m), each a first-order hold exact
-    at the samples, and ``schedule`` (the ContactScheduleVector, tabulated
-    at the control period).
-    A sagittal plan has y = 0. Returns those names -> output ports."""
+def _PlanTrajectories(plan: SagittalPlan, t, com_height) -> dict:
+    """What the plan's system publishes, as trajectories of its samples at
+    the control samples ``t`` (s): ``com_ref`` [x, y, z] (m, z the CoG's
+    height ``com_height``), ``com_v_ref`` and ``com_a_ref`` (its rates, z
+    rates 0), ``zmp_ref`` [x, y] (m), each a first-order hold exact at the
+    samples, and ``schedule`` (the ContactScheduleVector, tabulated at the
+    control period). A sagittal plan has y = 0. Returns those names ->
+    trajectories."""
     sample = plan.sample(t)
     zeros = np.zeros(len(t))
     rows = {
@@ -164,12 +164,7 @@ def _AddPlanSources(builder, plan: SagittalPlan, t, com_height) -> dict:
         for name, values in rows.items()
     }
     trajectories["schedule"] = ContactScheduleTrajectory(plan.schedule, CONTROL_PERIOD)
-    return {
-        name: builder.AddNamedSystem(
-            name, TrajectorySource(trajectory)
-        ).get_output_port()
-        for name, trajectory in trajectories.items()
-    }
+    return trajectories
 
 
 def MakePlanarWalkDiagram(
@@ -216,7 +211,7 @@ def MakePlanarWalkDiagram(
         scenario.gravity,
         joint_stiffness=TABLE_II_GAINS.p if implicit else None,
     )
-    plan_ports = _AddPlanSources(builder, plan, pattern.t, scenario.com_height)
+    planned = _PlanTrajectories(plan, pattern.t, scenario.com_height)
     joints = builder.AddNamedSystem(
         "joint_pattern", TrajectorySource(pattern.JointStateTrajectory())
     )
@@ -235,11 +230,8 @@ def MakePlanarWalkDiagram(
         AddKneeDisturbance(
             builder, plant, robot, knee, options.knee_disturbance.torque, plan.duration
         )
-    zmp_multibody = builder.AddNamedSystem(
-        "zmp_multibody_pattern",
-        TrajectorySource(
-            PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.zmp_multibody.T)
-        ),
+    planned["zmp_multibody_planned"] = PiecewisePolynomial.FirstOrderHold(
+        pattern.t, pattern.zmp_multibody.T
     )
     # The F/T ZMP is read at the log's period: sampled then, not at 1 kHz.
     ft = FootWrenchSensorParams(
@@ -258,8 +250,6 @@ def MakePlanarWalkDiagram(
 
     ports = {
         "state": plant.get_state_output_port(robot.model_instance),
-        **plan_ports,
-        "zmp_multibody_planned": zmp_multibody.get_output_port(),
         "zmp_measured": zmp.get_zmp_measured_output_port(),
         "zmp_valid": zmp.get_zmp_valid_output_port(),
         "foot_normal_forces": zmp.get_foot_normal_forces_output_port(),
@@ -268,11 +258,15 @@ def MakePlanarWalkDiagram(
         ),
         "joint_torque": plant.get_net_actuation_output_port(robot.model_instance),
     }
-    for name in ("com_ref", "zmp_ref", "schedule", "zmp_measured"):
-        builder.ExportOutput(ports[name], name)
+    # The plan's signals: exported from C++ sources, and logged after the run
+    # (signal_log), which their sources then need not be visited for.
+    for name in ("com_ref", "zmp_ref", "schedule"):
+        source = builder.AddNamedSystem(name, TrajectorySource(planned[name]))
+        builder.ExportOutput(source.get_output_port(), name)
+    builder.ExportOutput(ports["zmp_measured"], "zmp_measured")
     builder.ExportOutput(joints.get_output_port(), "joint_state_ref")
     builder.ExportOutput(ports["state"], "robot_state")
-    logs = LogSignals(builder, ports, CONTROL_PERIOD)
+    logs = LogSignals(builder, ports, CONTROL_PERIOD, trajectories=planned)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(

@@ -6,7 +6,10 @@ next event, the notifications its input subscribes to), so a dozen of them
 cost about a tenth of the humanoid walk's time. ``LogSignals`` stacks the
 signals in one ``Multiplexer`` ("<name>_signals") into one logger
 ("<name>") and hands back each signal's rows; ``FindLogs`` reads them after
-the run.
+the run. A signal that is a function of time alone (a planned trajectory) is
+not logged at all: it is evaluated at the log's sample times after the run,
+the same numbers its ``TrajectorySource`` would have given the logger,
+without a visit per step (3 % of planar10's walk for its six plan signals).
 """
 
 import dataclasses
@@ -47,10 +50,29 @@ class LoggedSignal:
         return SignalSamples(log.sample_times(), log.data()[self.rows])
 
 
-def LogSignals(builder, ports: dict, period: float, name="log") -> dict:
+@dataclasses.dataclass(frozen=True)
+class PlannedSignal:
+    """A signal of time alone, evaluated at a logger's sample times."""
+
+    logger: object
+    trajectory: object
+
+    def FindLog(self, context) -> SignalSamples:
+        """The trajectory at the sample times of the root ``context``'s log."""
+        return self.samples(self.logger.FindLog(context).sample_times())
+
+    def samples(self, times) -> SignalSamples:
+        return SignalSamples(times, self.trajectory.vector_values(times))
+
+
+def LogSignals(
+    builder, ports: dict, period: float, name="log", trajectories=None
+) -> dict:
     """Logs the output ports ``ports`` (signal name -> vector port), one
-    sample per ``period`` s, in one logger named ``name``. Returns signal
-    name -> LoggedSignal."""
+    sample per ``period`` s, in one logger named ``name``, and the
+    ``trajectories`` (signal name -> a pydrake Trajectory of time alone) at
+    its sample times after the run. Returns signal name -> LoggedSignal or
+    PlannedSignal."""
     sizes = [port.size() for port in ports.values()]
     signals = builder.AddNamedSystem(f"{name}_signals", Multiplexer(sizes))
     for i, port in enumerate(ports.values()):
@@ -58,15 +80,18 @@ def LogSignals(builder, ports: dict, period: float, name="log") -> dict:
     logger = LogVectorOutput(signals.get_output_port(), builder, period)
     logger.set_name(name)
     ends = np.cumsum(sizes)
-    return {
+    logs = {
         signal: LoggedSignal(logger, slice(int(end - size), int(end)))
         for signal, size, end in zip(ports, sizes, ends)
     }
+    for signal, trajectory in (trajectories or {}).items():
+        logs[signal] = PlannedSignal(logger, trajectory)
+    return logs
 
 
 def FindLogs(logs: dict, context) -> dict:
-    """Signal name -> SignalSamples of the LoggedSignals ``logs`` in the root
-    ``context``, each logger read once."""
+    """Signal name -> SignalSamples of the LoggedSignals and PlannedSignals
+    ``logs`` in the root ``context``, each logger read once."""
     read = {}
     samples = {}
     for signal, logged in logs.items():
@@ -75,5 +100,8 @@ def FindLogs(logs: dict, context) -> dict:
             log = logged.logger.FindLog(context)
             read[key] = (log.sample_times(), log.data())
         times, data = read[key]
-        samples[signal] = SignalSamples(times, data[logged.rows])
+        if isinstance(logged, PlannedSignal):
+            samples[signal] = logged.samples(times)
+        else:
+            samples[signal] = SignalSamples(times, data[logged.rows])
     return samples
