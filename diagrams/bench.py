@@ -207,16 +207,12 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
         "long_walk": ("a 2000-step walk, against ZmpPlanner.Plan", long_walk),
         "online_tick": ("the online ConvolutionGenerator per tick", online_tick),
         "humanoid_walk": (
-            "the humanoid's default walk, and its plant alone",
-            lambda: bench_walks.humanoid_walk_against_plant(),
+            "the humanoid's default walk, its plant alone, and its costs",
+            lambda: bench_walks.humanoid_walk_timings(),
         ),
         "planar_walk": (
             "planar10's walk, and its plant alone",
             lambda: bench_walks.planar_walk_against_plant(),
-        ),
-        "humanoid_walk_costs": (
-            "where the humanoid walk's time goes",
-            lambda: bench_walks.humanoid_walk_costs(),
         ),
         "walk_overhead": (
             "a humanoid walk's start-up and post-run work",
@@ -283,11 +279,13 @@ def _walk_tables(results: dict) -> list[str]:
         "| walk / plant alone, wall | walk / plant alone, CPU |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for key, name in (
-        ("humanoid_walk", "humanoid, kaynov-ten-steps (default walk)"),
-        ("planar_walk", "planar10, shibuya-table3-lpm, lpm"),
+    for r, name in (
+        (
+            results["humanoid_walk"]["against"],
+            "humanoid, kaynov-ten-steps (default walk)",
+        ),
+        (results["planar_walk"], "planar10, shibuya-table3-lpm, lpm"),
     ):
-        r = results[key]
         lines.append(
             f"| {name} | {g(r['plant_time_step_s'] * 1e3)} ms "
             f"| {g(r['simulated_s'])} s "
@@ -296,7 +294,7 @@ def _walk_tables(results: dict) -> list[str]:
             f"| {g(r['replay_realtime_factor_cpu'])}x "
             f"| {g(r['walk_over_replay'])} | {g(r['walk_over_replay_cpu'])} |"
         )
-    c = results["humanoid_walk_costs"]
+    c = results["humanoid_walk"]["costs"]
 
     def added(value):  # a group's cost; below the runs' scatter it can be < 0
         return ("+" if value >= 0 else "-") + g(abs(value))

@@ -16,16 +16,16 @@ plant alone, and what a walk costs besides its simulation.
   the waits and the CPU time does not. Each is the least of ``REPEATS``
   runs, the walk's and the replay's interleaved: another process on the
   machine can slow a single run down by more than 2x.
-- **Where the walk's time goes.** The plant alone replays the walk's
-  references again, once bare and once with each of the walk's sensor
-  groups added (their outputs unused): the ankle F/T sensors and their ZMP;
-  the IMU (Drake's gyroscope and accelerometer, integrated every plant
-  step, the noise model and the attitude filter, without the walk's
+- **Where the walk's time goes.** In the same runs (the humanoid's walk
+  and its bare plant alone are those of the figure above), the plant alone
+  also replays the walk's references with each of the walk's sensor groups
+  added (their outputs unused): the ankle F/T sensors and their ZMP; the
+  IMU (Drake's gyroscope and accelerometer, integrated every plant step,
+  the noise model and the attitude filter, without the walk's
   planned-acceleration subtraction); the fall detector. Each group's cost
   is its CPU time per simulated second over the bare plant's, the least of
   ``REPEATS`` runs; the walk's own figure (its stabilizer, the pattern
-  sources, the logs, and all of the above) is measured the same way, its
-  runs interleaved with the replays'.
+  sources, the logs, and all of the above) is its runs' least.
 - **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
@@ -145,23 +145,6 @@ def _against(walk: dict, replay: dict, plant_step: float) -> dict:
     return out
 
 
-def humanoid_walk_against_plant(
-    options: HumanoidWalkOptions | None = None, repeats: int = REPEATS
-) -> dict:
-    """The walk of SCENARIO with ``options`` (default: the default walk)
-    without the replay recording, and the plant alone replaying the desired
-    state its motors got (the log, a first-order hold), the least of
-    ``repeats`` interleaved runs each: ``_against``."""
-    options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
-    h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
-    walks, replays = [], []
-    for _ in range(repeats):
-        run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
-        walks.append({"simulated_s": run.simulated, "wall_s": run.wall, "cpu_s": cpu})
-        replays.append(_humanoid_replay(h, run))
-    return _against(_least(walks), _least(replays), options.plant.time_step)
-
-
 def _humanoid_replay(h, run, add_sensors=None) -> dict:
     """``_replay`` of the plant of the humanoid walk ``h`` (with
     ``add_sensors(builder, HumanoidPlant)`` if given) replaying the desired
@@ -245,35 +228,47 @@ def _sensor_groups(options, duration):
     }
 
 
-def humanoid_walk_costs(options: HumanoidWalkOptions | None = None) -> dict:
-    """CPU ms per simulated second of the default walk (``options``) and of
-    its plant alone replaying its references, bare and with each sensor
-    group (module docstring): ``plant_alone``, ``walk``, and each group's
-    cost over the bare plant (``ft_zmp``, ``imu``, ``fall_detector``)."""
+def humanoid_walk_timings(
+    options: HumanoidWalkOptions | None = None, repeats: int = REPEATS
+) -> dict:
+    """The walk of SCENARIO with ``options`` (default: the default walk)
+    without the replay recording, ``repeats`` times, each run followed by
+    its plant alone replaying the desired state its motors got (the log, a
+    first-order hold), bare and with each sensor group (module docstring).
+    The walk's timings serve both figures, so that they agree:
+
+    - ``against``: the walk against its bare plant alone, the least of the
+      runs each (``_against``);
+    - ``costs``: CPU ms per simulated second of the walk and of the bare
+      plant alone (``walk``, ``plant_alone``), and each group's cost over
+      the bare plant (``ft_zmp``, ``imu``, ``fall_detector``), the least of
+      the runs each.
+    """
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
-    walk = []
-
-    def time_walk():
-        run, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
-        walk.append(cpu / run.simulated)
-        return run
-
-    run = time_walk()  # its log gives the references the plant replays
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
-    costs = {name: [] for name in variants}
-    for repeat in range(REPEATS):
-        if repeat > 0:
-            time_walk()
+    walks, replays = [], {name: [] for name in variants}
+    run = None
+    for _ in range(repeats):
+        walk, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
+        walks.append({"simulated_s": walk.simulated, "wall_s": walk.wall, "cpu_s": cpu})
+        run = run or walk  # its log gives the references every replay follows
         for name, add in variants.items():
-            replay = _humanoid_replay(h, run, add)
-            costs[name].append(replay["cpu_s"] / run.simulated)
-    best = {name: 1e3 * min(values) for name, values in costs.items()}
-    out = {"plant_alone": best["plant_alone"], "walk": 1e3 * min(walk)}
+            replays[name].append(_humanoid_replay(h, run, add))
+    least = {name: _least(timings) for name, timings in replays.items()}
+    walk = _least(walks)
+    per_second = {
+        name: 1e3 * timing["cpu_s"] / timing["simulated_s"]
+        for name, timing in (("walk", walk), *least.items())
+    }
+    costs = {"plant_alone": per_second["plant_alone"], "walk": per_second["walk"]}
     for name in variants:
         if name != "plant_alone":
-            out[name] = best[name] - best["plant_alone"]
-    return out
+            costs[name] = per_second[name] - per_second["plant_alone"]
+    return {
+        "against": _against(walk, least["plant_alone"], options.plant.time_step),
+        "costs": costs,
+    }
 
 
 def _fresh_interpreter(arguments) -> float:

@@ -131,9 +131,18 @@ def _serve(pipe: Connection) -> None:
             return
         try:
             save_figure(recipe(), path)
-            pipe.send(None)
         except Exception as e:  # noqa: BLE001 (the parent raises it)
-            pipe.send(e)
+            _send_error(pipe, e)
+        else:
+            pipe.send(None)
+
+
+def _send_error(pipe: Connection, error: Exception) -> None:
+    """Sends ``error``, or its type and text if it does not pickle."""
+    try:
+        pipe.send(error)
+    except Exception:  # noqa: BLE001
+        pipe.send(RuntimeError(f"{type(error).__name__}: {error}"))
 
 
 def _warm_up() -> None:
