@@ -113,25 +113,19 @@ def CalcFeedforwardTorques(
         plant.SetVelocities(context, motion.v[k])
         forces = MultibodyForces(plant)
         plant.CalcForceElementsContribution(context, forces)  # gravity
-        p_WMid = sum(
-            shares[side][k] * _sole_center(robot, context, side) for side in SIDES
-        )
+        p_WSo = {s: robot.sole[s].EvalPoseInWorld(context).translation() for s in SIDES}
+        p_WMid = sum(shares[side][k] * p_WSo[side] for side in SIDES)
         for side in SIDES:
             w = shares[side][k]
             if w == 0.0:
                 continue
-            sole = robot.sole[side]
-            p_WCop = _sole_center(robot, context, side) + (p_WP[k] - p_WMid)
+            p_WCop = p_WSo[side] + (p_WP[k] - p_WMid)
             p_WCop[2] = GROUND_HEIGHT
-            p_SoCop_W = p_WCop - sole.EvalPoseInWorld(context).translation()
+            p_SoCop_W = p_WCop - p_WSo[side]
             F_Cop_W = SpatialForce([0.0, 0.0, w * moment_z[k]], w * wrench.force[k])
-            sole.AddInForce(context, p_SoCop_W, F_Cop_W, world, forces)
+            robot.sole[side].AddInForce(context, p_SoCop_W, F_Cop_W, world, forces)
         tau[k] = plant.CalcInverseDynamics(context, motion.vdot[k], forces)
     return FeedforwardTorques(tau, float(np.abs(tau[:, base]).max()))
-
-
-def _sole_center(robot, context, side) -> np.ndarray:
-    return robot.sole[side].EvalPoseInWorld(context).translation()
 
 
 def DeflectionCompensation(
