@@ -258,8 +258,8 @@ def MakePlanarWalkDiagram(
         ),
         "joint_torque": plant.get_net_actuation_output_port(robot.model_instance),
     }
-    # The plan's signals: exported from C++ sources, and logged after the run
-    # (signal_log), which their sources then need not be visited for.
+    # The plan's signals: the exported ones from C++ sources; the log takes
+    # them all after the run, at its sample times (signal_log).
     for name in ("com_ref", "zmp_ref", "schedule"):
         source = builder.AddNamedSystem(name, TrajectorySource(planned[name]))
         builder.ExportOutput(source.get_output_port(), name)

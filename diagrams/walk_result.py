@@ -50,12 +50,17 @@ def write_walk_result(out: Path, result: WalkResult, painter: Painter | None = N
     figures are drawn by ``painter`` if given, while the rest is written."""
     with staged_folder(out) as stage:
         save_figures(result.figures, stage, painter)
-        write_csv(stage / "log.csv", result.columns)
-        if result.replay_html is not None:
-            write_text(stage / "replay.html", result.replay_html)
-        if result.options is not None:
-            write_text(stage / OPTIONS_FILE, options_text(result.options))
-        write_json(stage / "metrics.json", result.metrics)
+        try:
+            write_csv(stage / "log.csv", result.columns)
+            if result.replay_html is not None:
+                write_text(stage / "replay.html", result.replay_html)
+            if result.options is not None:
+                write_text(stage / OPTIONS_FILE, options_text(result.options))
+            write_json(stage / "metrics.json", result.metrics)
+        except BaseException:
+            if painter is not None:
+                painter.close()  # before the staged folder is removed
+            raise
         if painter is not None:
             painter.wait()
 

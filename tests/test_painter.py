@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
+from zmpwalk.diagrams import walk_result
 from zmpwalk.diagrams.humanoid_plots import walk_figure
 from zmpwalk.diagrams.painter import LazyFigures, Painter, save_figures
 from zmpwalk.diagrams.walk_result import WalkResult, write_walk_result
@@ -74,4 +75,23 @@ def test_an_error_in_the_painter_is_raised_here_and_no_folder_is_left(tmp_path):
     )
     with Painter() as painter, pytest.raises(ValueError, match="not a figure"):
         write_walk_result(out, result, painter)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_error_here_stops_the_painter_and_leaves_no_folder(tmp_path, monkeypatch):
+    """An error in this process while the painter draws (here, the log's
+    file) stops the painter before the staged folder is removed: no results
+    folder and no staged folder are left, and the error is this one."""
+
+    def fail(path, columns):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(walk_result, "write_csv", fail)
+    result = WalkResult(
+        columns={"t": [0.0]},
+        metrics={"fell": False},
+        figures=LazyFigures({"walk.png": _recipe()}),
+    )
+    with Painter() as painter, pytest.raises(OSError, match="disk full"):
+        walk_result.write_walk_result(tmp_path / "walk", result, painter)
     assert list(tmp_path.iterdir()) == []
