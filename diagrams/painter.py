@@ -14,7 +14,6 @@ fills matplotlib's caches (0.2 s), and the drawing and PNG proper (0.2 s).
   figure leaves the command's critical path.
 """
 
-import signal
 import socket
 import subprocess
 import sys
@@ -65,11 +64,15 @@ class Painter:
         # process that may hold threads, and multiprocessing's spawn imports
         # the main module again, which runs a script that has no
         # ``if __name__ == "__main__"``.
+        # Its own session: Ctrl-C at the terminal is the main process's, which
+        # then ends this one (and a main process that dies leaves it an end
+        # of file, on which it exits).
         ours, theirs = socket.socketpair()
         with theirs:
             self._process = subprocess.Popen(
                 [sys.executable, "-m", __name__, str(theirs.fileno())],
                 pass_fds=[theirs.fileno()],
+                start_new_session=True,
             )
         self._pipe = Connection(ours.detach())
         self._pending = 0
@@ -122,7 +125,6 @@ def save_figures(figures: Mapping, folder, painter: Painter | None = None) -> No
 def _serve(pipe: Connection) -> None:
     """The second process: warms matplotlib up, then draws and writes each
     (recipe, path) it receives, replying None or the error."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's.
     _warm_up()
     while True:
         try:
