@@ -118,7 +118,9 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
     desired-state port of the leg motors, the WalkingPattern)."""
     period, z_c = scenario.dt, scenario.com_height
     reference = ZmpReference.FromScenario(scenario)
-    ik = HumanoidCentroidalIk(robot, max_iterations=50)
+    # The solves start from the posture the robot stands in.
+    standing = (z_c, q0, X_WPelvis0)
+    ik = HumanoidCentroidalIk(robot, max_iterations=50, standing=standing)
     pattern_options = dataclasses.replace(options.pattern, generator=options.generator)
     pattern = PlanWalkingPattern(reference, period, z_c, ik, pattern_options)
     n_preview = int(round(pattern_options.preview / period))

@@ -39,10 +39,17 @@ class HumanoidCentroidalIk:
             the pattern assumes (nominal).
         tolerance: m, CoM error at which the pelvis iteration stops.
         max_iterations: pelvis iterations per solve.
+        standing: (CoM height m, q_legs, X_WPelvis), the walking posture
+            the solves start from (``initial_com_offset``), if it is already
+            solved; else it is solved at the robot file's CoM height with
+            the feet 0.19 m apart.
     """
 
-    def __init__(self, robot="humanoid", tolerance=1e-4, max_iterations=10):
+    def __init__(
+        self, robot="humanoid", tolerance=1e-4, max_iterations=10, standing=None
+    ):
         self._posture = WalkingPostureSolver(robot)
+        self._given_standing = standing
         self.robot_file = self._posture.robot
         self.plant, self.robot = self._posture.plant, self._posture.handles
         self.chains = self._posture.chains
@@ -82,8 +89,10 @@ class HumanoidCentroidalIk:
 
     @functools.cached_property
     def _standing(self):
-        """(CoM height, q_legs, X_WPelvis) of the walking posture at the
-        robot file's CoM height, solved once."""
+        """(CoM height, q_legs, X_WPelvis) of the walking posture: the one
+        given, or the robot file's CoM height's, solved once."""
+        if self._given_standing is not None:
+            return self._given_standing
         com_height = posture_com_height(self.robot_file)
         return (com_height, *self.walking_posture(com_height))
 
