@@ -10,8 +10,9 @@ fills matplotlib's caches (0.2 s), and the drawing and PNG proper (0.2 s).
 - ``Painter`` is a second process, started when a command starts. It
   imports matplotlib and draws a first figure while the main process builds
   and simulates; then it draws the job's figures from their recipes while
-  the main process writes the other files. On a machine of two cores, the
-  figure leaves the command's critical path.
+  the main process writes the other files. On a machine of two cores, all
+  but the figure's own drawing (0.2 s, less the other files' writing)
+  leaves the command's critical path.
 """
 
 import socket
