@@ -47,7 +47,11 @@ class LoggedSignal:
     def FindLog(self, context) -> SignalSamples:
         """The signal's samples in the root ``context``'s log."""
         log = self.logger.FindLog(context)
-        return SignalSamples(log.sample_times(), log.data()[self.rows])
+        return self.samples(log.sample_times(), log.data())
+
+    def samples(self, times, data) -> SignalSamples:
+        """The signal's samples in its logger's ``times`` and ``data``."""
+        return SignalSamples(times, data[self.rows])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,7 +65,8 @@ class PlannedSignal:
         """The trajectory at the sample times of the root ``context``'s log."""
         return self.samples(self.logger.FindLog(context).sample_times())
 
-    def samples(self, times) -> SignalSamples:
+    def samples(self, times, data=None) -> SignalSamples:
+        """The trajectory at its logger's ``times`` (its ``data`` unused)."""
         return SignalSamples(times, self.trajectory.vector_values(times))
 
 
@@ -99,9 +104,5 @@ def FindLogs(logs: dict, context) -> dict:
         if key not in read:
             log = logged.logger.FindLog(context)
             read[key] = (log.sample_times(), log.data())
-        times, data = read[key]
-        if isinstance(logged, PlannedSignal):
-            samples[signal] = logged.samples(times)
-        else:
-            samples[signal] = SignalSamples(times, data[logged.rows])
+        samples[signal] = logged.samples(*read[key])
     return samples

@@ -1,7 +1,8 @@
 """The few dense-matrix and scalar tools the stabilizer's design needs, in
 numpy: scipy.linalg and scipy.optimize take 0.3 s to import, a fifth of a
 walk's start-up, for a 4 x 4 matrix exponential, a block-diagonal matrix and
-a one-dimensional maximum. Tested against scipy (tests/test_ankle_zmp_lqr.py).
+a one-dimensional maximum. Tested against scipy and closed forms
+(tests/test_numerics.py).
 """
 
 import numpy as np
