@@ -21,7 +21,7 @@ import sys
 from collections.abc import Mapping
 from multiprocessing.connection import Connection
 
-from zmpwalk.diagrams.results import FIGURE_DPI, save_figure
+from zmpwalk.diagrams.results import save_figure
 
 
 class LazyFigures(Mapping):
@@ -166,7 +166,7 @@ def _warm_up() -> None:
         walk_plots.legend_outside(ax)
     axes[0].set_title("warm-up")
     axes[-1].set_xlabel("t (s)")
-    figure.savefig(io.BytesIO(), dpi=FIGURE_DPI, format="png")
+    save_figure(figure, io.BytesIO(), "png")
 
 
 if __name__ == "__main__":

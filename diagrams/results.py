@@ -189,11 +189,12 @@ def write_table_csv(path: Path, rows: list[dict]) -> None:
     write_text(path, buffer.getvalue())
 
 
-FIGURE_DPI = 120
-
-
-def save_figure(figure, path: Path) -> None:
-    figure.savefig(path, dpi=FIGURE_DPI, format=Path(path).suffix.lstrip("."))
+def save_figure(figure, path, format=None) -> None:
+    """Writes ``figure`` at 120 dpi into the file ``path`` (a path, its
+    format from its suffix, or a binary file object and its ``format``)."""
+    if format is None:
+        format = Path(path).suffix.lstrip(".")
+    figure.savefig(path, dpi=120, format=format)
 
 
 def significant(value: float, digits: int = 4) -> str:

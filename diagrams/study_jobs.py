@@ -135,7 +135,7 @@ def _simulate(spec: RunSpec):
 
 def _files(spec: RunSpec, result) -> dict:
     from zmpwalk.diagrams.options import OPTIONS_FILE, options_text
-    from zmpwalk.diagrams.results import FIGURE_DPI, csv_text
+    from zmpwalk.diagrams.results import csv_text, save_figure
 
     files = {"metrics.json": json.dumps(result.metrics, indent=2) + "\n"}
     if result.options is not None:
@@ -147,7 +147,7 @@ def _files(spec: RunSpec, result) -> dict:
     if spec.figures:
         for name, figure in result.figures.items():
             buffer = io.BytesIO()
-            figure.savefig(buffer, dpi=FIGURE_DPI, format="png")
+            save_figure(figure, buffer, "png")
             files[name] = buffer.getvalue()
     return files
 
