@@ -117,6 +117,16 @@ class ImuNoiseTable:
     bias_after: np.ndarray
 
 
+def has_random_noise(params) -> bool:
+    """Whether ``params`` (ImuNoiseParams) draw any white noise or bias
+    walk (biases alone are not random)."""
+    return (
+        params.gyro_noise_density > 0.0
+        or params.gyro_bias_random_walk > 0.0
+        or params.accel_noise_density > 0.0
+    )
+
+
 def imu_noise_table(params, duration) -> ImuNoiseTable:
     """The noise of the samples of ``params`` (ImuNoiseParams) up to
     ``duration`` (s) and one more, by the definition (ImuNoise): sample k covers the m =
@@ -154,7 +164,7 @@ def imu_noise_table(params, duration) -> ImuNoiseTable:
         + [white_noise_std(p.accel_noise_density, h)] * 3
         + [walk_std] * 3
     )
-    if np.any(stds > 0.0):
+    if has_random_noise(p):
         gaussian = CounterGaussian(p.seed, _IMU_NOISE_STREAM, 9)
         normals = gaussian.draw_range(0, n * m).reshape(n, m, 9)
         white, walk, total = np.moveaxis((_mean_weights(m) @ normals) * stds, 1, 0)
@@ -209,11 +219,7 @@ class ImuNoise(Diagram):
     def __init__(self, params=None, duration=None):
         super().__init__()
         p = params or ImuNoiseParams()
-        noisy = (
-            p.gyro_noise_density > 0.0
-            or p.gyro_bias_random_walk > 0.0
-            or p.accel_noise_density > 0.0
-        )
+        noisy = has_random_noise(p)
         if noisy and duration is None:
             raise ValueError("ImuNoise: a noisy IMU needs the run's duration")
         # Noise-free, two samples give the biases (held for ever after).
