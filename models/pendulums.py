@@ -93,7 +93,11 @@ def ZmpFromReactionWrench_(T):
     return Impl
 
 
-ZmpFromReactionWrench = ZmpFromReactionWrench_[None]
+def ZmpFromReactionWrench(weld_joint_index):
+    """The float instantiation, ZmpFromReactionWrench_[None]: made on first
+    use, because pydrake names each instantiation's module by inspect.stack(),
+    which at import time walks the import machinery's frames (40 ms)."""
+    return ZmpFromReactionWrench_[None](weld_joint_index)
 
 
 def _PointMass(mass, p_BoBcm_B):

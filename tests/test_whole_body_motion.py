@@ -38,3 +38,38 @@ def test_velocities_and_accelerations_of_a_known_motion():
         atol=b * w**4 * DT**2,
     )
     assert np.abs(motion.v[:, floating.velocity_start() : vx]).max() == 0.0
+
+
+def _per_sample_velocities(plant, context, t, q):
+    qdot = np.gradient(q, t[1] - t[0], axis=0)
+    v = []
+    for k in range(len(t)):
+        plant.SetPositions(context, q[k])
+        v.append(plant.MapQDotToVelocity(context, qdot[k]))
+    return np.array(v)
+
+
+def test_velocities_are_the_per_sample_map_whether_the_pelvis_turns_or_not():
+    """With the pelvis's quaternion fixed (here yawed 30 deg) the map is taken
+    once for all samples; turning it (a yaw sweep) needs the map at each
+    sample. Both give exactly Drake's per-sample q' -> v map."""
+    plant = MultibodyPlant(0.0)
+    robot = AddHumanoid(plant, "humanoid", add_ground=False)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    t = DT * np.arange(200)
+    start = robot.floating_joint.position_start()
+    knee = plant.GetJointByName("left_knee").position_start()
+    for yaw in (np.full(len(t), np.pi / 6), 0.5 * np.sin(2 * np.pi * t)):
+        q = np.tile(plant.GetPositions(context), (len(t), 1))
+        q[:, start : start + 4] = np.column_stack(
+            [np.cos(yaw / 2), 0 * yaw, 0 * yaw, np.sin(yaw / 2)]
+        )
+        q[:, start + 4 : start + 7] = np.column_stack(
+            [0.3 * t, 0.02 * np.sin(7 * t), 0.8 + 0.01 * np.cos(5 * t)]
+        )
+        q[:, knee] = 0.4 + 0.2 * np.sin(3 * t)
+        motion = MotionFromPositions(plant, context, t, q)
+        np.testing.assert_array_equal(
+            motion.v, _per_sample_velocities(plant, context, t, q)
+        )

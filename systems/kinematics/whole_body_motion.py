@@ -46,10 +46,22 @@ def MotionFromPositions(plant, context, t, q) -> WholeBodyMotion:
     t = np.asarray(t, dtype=float)
     dt = float(t[1] - t[0])
     qdot = np.gradient(q, dt, axis=0)
-    v = np.empty((len(t), plant.num_velocities()))
-    for k in range(len(t)):
-        plant.SetPositions(context, q[k])
-        v[k] = plant.MapQDotToVelocity(context, qdot[k])
+    shaping = _shaping_positions(plant)
+    if np.all(q[:, shaping] == q[0, shaping]):
+        # The map is then the same at every sample, and the positions it
+        # depends on have zero rates: their columns meet only zeros, and the
+        # other entries are ones and zeros, so the product is exact (the
+        # same numbers as the per-sample map).
+        plant.SetPositions(context, q[0])
+        N = np.column_stack(
+            [plant.MapQDotToVelocity(context, e) for e in np.eye(len(q[0]))]
+        )
+        v = qdot @ N.T
+    else:
+        v = np.empty((len(t), plant.num_velocities()))
+        for k in range(len(t)):
+            plant.SetPositions(context, q[k])
+            v[k] = plant.MapQDotToVelocity(context, qdot[k])
     return WholeBodyMotion(t, q, v, np.gradient(v, dt, axis=0))
 
 
@@ -70,3 +82,18 @@ def SolveWholeBodyMotion(ik, t, p_WCom, p_WFeet, q_guess=None) -> WholeBodyMotio
     guess = {} if q_guess is None else {"q_guess": q_guess}
     q = ik.SolveBatch(p_WCom, p_WFeet, **guess)
     return MotionFromPositions(ik.plant, ik.CreateScratchContext(), t, q)
+
+
+def _shaping_positions(plant) -> np.ndarray:
+    """Indices of the positions the q' -> v map depends on: a quaternion
+    floating joint's quaternion, and all of any other joint's positions but
+    a revolute's or prismatic's (their map is the identity)."""
+    indices = []
+    for i in plant.GetJointIndices():
+        joint = plant.get_joint(i)
+        kind, start = joint.type_name(), joint.position_start()
+        if kind == "quaternion_floating":
+            indices.extend(range(start, start + 4))  # then the position's v = p'
+        elif kind not in ("revolute", "prismatic"):
+            indices.extend(range(start, start + joint.num_positions()))
+    return np.array(indices, dtype=int)
