@@ -41,18 +41,20 @@ def _kinematics(h, state):
     R_TrunkW0 = robot.trunk.EvalPoseInWorld(scratch).rotation().inverse()
     n = len(state)
     com, com_v, rpy = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 2))
-    corners = {side: np.empty((n, 4, 2)) for side in SIDES}
-    points = robot.sole_contact_points_S
+    X_WS = {side: np.empty((n, 4, 4)) for side in SIDES}
     for k, x in enumerate(state):
         plant.SetPositionsAndVelocities(scratch, x)
         com[k], com_v[k] = com_and_velocity(plant, scratch)
         R_WTrunk = robot.trunk.EvalPoseInWorld(scratch).rotation()
         rpy[k] = RollPitchYaw(R_WTrunk @ R_TrunkW0).vector()[:2]
         for side in SIDES:
-            X_WS = robot.sole[side].EvalPoseInWorld(scratch)
-            corners[side][k] = (points @ X_WS.rotation().matrix().T)[:, :2] + (
-                X_WS.translation()[:2]
-            )
+            X_WS[side][k] = robot.sole[side].EvalPoseInWorld(scratch).GetAsMatrix4()
+    points = robot.sole_contact_points_S
+    corners = {
+        side: (points @ np.transpose(X[:, :3, :3], (0, 2, 1)))[..., :2]
+        + X[:, None, :2, 3]
+        for side, X in X_WS.items()
+    }
     return com, com_v, rpy, corners
 
 
