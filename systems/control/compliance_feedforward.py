@@ -108,11 +108,11 @@ def CalcFeedforwardTorques(
         robot.floating_joint.velocity_start() + robot.floating_joint.num_velocities(),
     )
     tau = np.empty((samples, plant.num_velocities()))
+    forces = MultibodyForces(plant)
     for k in range(samples):
         plant.SetPositions(context, motion.q[k])
         plant.SetVelocities(context, motion.v[k])
-        forces = MultibodyForces(plant)
-        plant.CalcForceElementsContribution(context, forces)  # gravity
+        plant.CalcForceElementsContribution(context, forces)  # gravity (it zeroes)
         p_WSo = {s: robot.sole[s].EvalPoseInWorld(context).translation() for s in SIDES}
         p_WMid = sum(shares[side][k] * p_WSo[side] for side in SIDES)
         for side in SIDES:
