@@ -26,7 +26,8 @@ plant alone, and what a walk costs besides its simulation.
   is its CPU time per simulated second over the bare plant's, the least of
   ``REPEATS`` runs; the walk's own figure (its stabilizer, the pattern
   sources, the logs, and all of the above) is its runs' least.
-- **Process overhead.** ``zmpwalk walk`` run as a user runs it, in a fresh
+- **Process overhead**, each part the least of ``REPEATS`` runs.
+  ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
   imports alone, in another fresh interpreter; and in this process the
   diagram build (the pattern planned) and the metrics, then the files
@@ -279,32 +280,41 @@ def _fresh_interpreter(arguments) -> float:
 
 
 def walk_overhead() -> dict:
-    """The overhead of a walk (module docstring), in seconds: ``total``
-    (a fresh ``zmpwalk walk`` less its simulation), and its parts:
-    ``imports`` (a fresh interpreter), ``build`` (alone),
-    ``build_and_metrics`` (a walk in this process less its simulation,
-    timed in one call), and the files: ``files_painted`` as ``zmpwalk walk``
-    writes them, the figure drawn by a Painter started before the walk, and
-    ``files`` with the figure drawn in this process."""
+    """The overhead of a walk (module docstring), in seconds, each the least
+    of REPEATS interleaved runs (the host's load swings a fresh process's
+    time by half): ``total`` (a fresh ``zmpwalk walk`` less its
+    simulation), and its parts: ``imports`` (a fresh interpreter),
+    ``build`` (alone), ``build_and_metrics`` (a walk in this process less
+    its simulation, timed in one call), and the files: ``files_painted`` as
+    ``zmpwalk walk`` writes them, the figure drawn by a Painter started
+    before the walk, and ``files`` with the figure drawn in this process
+    (the first run's alone)."""
+    scenario = load_scenario(SCENARIO)
     with tempfile.TemporaryDirectory() as folder:
-        out = Path(folder) / "walk"
-        command = ["-m", "zmpwalk.diagrams.cli", "walk", SCENARIO, "--out", str(out)]
-        total = _fresh_interpreter(command)
-        simulated = json.loads((out / "metrics.json").read_text())["wall_time_s"]
-        imports = _fresh_interpreter(["-c", WALK_IMPORTS])
-        scenario = load_scenario(SCENARIO)
-        _, build, _ = _timed(lambda: MakeHumanoidWalkDiagram(scenario))
-        with Painter() as painter:
-            result, whole, _ = _timed(lambda: simulate_humanoid_walk(scenario))
-            _, painted, _ = _timed(
-                lambda: write_walk_result(Path(folder) / "painted", result, painter)
-            )
-        _, files, _ = _timed(lambda: write_walk_result(Path(folder) / "again", result))
-    return {
-        "total_s": total - simulated,
-        "imports_s": imports,
-        "build_s": build,
-        "build_and_metrics_s": whole - result.metrics["wall_time_s"],
-        "files_s": files,
-        "files_painted_s": painted,
+        runs = [_overhead_run(scenario, Path(folder)) for _ in range(REPEATS)]
+    times = {key: min(run[key] for run in runs) for key in runs[0]}
+    # The first run's: later runs draw in a process that has imported
+    # matplotlib and drawn, which a fresh `zmpwalk walk` has not.
+    times["files_s"] = runs[0]["files_s"]
+    return times
+
+
+def _overhead_run(scenario, folder: Path) -> dict:
+    """One run of each of ``walk_overhead``'s timings, in seconds."""
+    out = folder / "walk"
+    command = ["-m", "zmpwalk.diagrams.cli", "walk", SCENARIO, "--out", str(out)]
+    wall = _fresh_interpreter(command)
+    simulated = json.loads((out / "metrics.json").read_text())["wall_time_s"]
+    run = {
+        "total_s": wall - simulated,
+        "imports_s": _fresh_interpreter(["-c", WALK_IMPORTS]),
+        "build_s": _timed(lambda: MakeHumanoidWalkDiagram(scenario))[1],
     }
+    with Painter() as painter:
+        result, whole, _ = _timed(lambda: simulate_humanoid_walk(scenario))
+        run["build_and_metrics_s"] = whole - result.metrics["wall_time_s"]
+        run["files_painted_s"] = _timed(
+            lambda: write_walk_result(folder / "painted", result, painter)
+        )[1]
+    run["files_s"] = _timed(lambda: write_walk_result(folder / "again", result))[1]
+    return run
