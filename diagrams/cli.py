@@ -2,7 +2,16 @@
 each command runs is in ``commands.py``)."""
 
 import argparse
+import os
 import sys
+
+# One OpenBLAS thread, set before the imports below load numpy (a user's own
+# setting stands). The walks' products are many and small: a second BLAS
+# thread only spins, on the core the figure process draws on (a walk's
+# build took 0.64-0.67 s with one thread, 0.69-0.99 s with two, and
+# `zmpwalk walk` spent 0.2 s less besides its simulation; bit-identical).
+# Dask's workers get the same from their nannies.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import zmpwalk
 from zmpwalk.diagrams import commands

@@ -56,10 +56,24 @@ def support_margin_metrics(margin, window, suffix="") -> dict:
     tail = f"_{suffix}" if suffix else ""
     return {
         f"min_support_margin{tail}_m": float(values.min()) if values.size else None,
-        f"p05_support_margin{tail}_m": float(np.percentile(values, 5))
-        if values.size
-        else None,
+        f"p05_support_margin{tail}_m": percentile(values, 5) if values.size else None,
     }
+
+
+def percentile(values, percent) -> float:
+    """``np.percentile(values, percent)`` (linear interpolation, its
+    default), the same number, of a non-empty 1-D array without NaN. Not
+    np.percentile itself, which imports numpy.ma on its first call (0.08 s
+    of a walk's post-run work, numpy 2.4)."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    v = (n - 1) * (percent / 100)
+    below = min(int(np.floor(v)), n - 1)
+    above = min(below + 1, n - 1)
+    a, b = np.partition(values, [below, above])[[below, above]]
+    gamma = v - below if below < n - 1 else 0.0
+    # numpy's lerp: from the nearer end, so that gamma = 1 gives b exactly.
+    return float(a + (b - a) * gamma if gamma < 0.5 else b - (b - a) * (1 - gamma))
 
 
 def accel_jumps(t, acceleration, switch_times, span=0.02) -> np.ndarray:

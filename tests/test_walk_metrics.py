@@ -7,6 +7,7 @@ import pytest
 from zmpwalk.diagrams.walk_metrics import (
     accel_jumps,
     feet_distance,
+    percentile,
     support_margin_metrics,
     zmp_tracking_metrics,
 )
@@ -144,3 +145,14 @@ def test_accel_jumps_of_a_piecewise_linear_acceleration():
     np.testing.assert_allclose(
         jumps, [2.0 + slope * span, 0.5 - slope * span], atol=1e-9
     )
+
+
+def test_percentile_is_numpys_number():
+    """The same float as np.percentile's linear default, ends and ties
+    included, on arrays of one to 20,000 samples."""
+    rng = np.random.default_rng(3)
+    for n in [*range(1, 40), 999, 1000, 3141, 20_000]:
+        values = rng.normal(size=n)
+        for x in (values, np.round(values, 1)):
+            for q in (0.0, 0.1, 5.0, 12.5, 50.0, 95.0, 100.0):
+                assert percentile(x, q) == float(np.percentile(x, q)), (n, q)

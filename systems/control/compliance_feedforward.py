@@ -49,11 +49,8 @@ def FootLoadShares(schedule, t, zmp) -> dict:
         {"right": (M,), "left": (M,)}, summing to 1 at every sample.
     """
     t = np.asarray(t, dtype=float)
-    index = schedule.phase_index(t)
     share_left = np.empty(len(t))
-    for i in np.unique(index):
-        rows = index == i
-        phase = schedule.phases[i]
+    for phase, rows in schedule.phase_rows(t):
         if phase.kind == SINGLE:
             share_left[rows] = 0.0 if phase.swing == "left" else 1.0
             continue

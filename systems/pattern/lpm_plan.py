@@ -137,7 +137,8 @@ class WalkPlan:
             return PlanSample(*(float(v) for v in seg.evaluate(float(t) - seg.t0)))
         index = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, None)
         out = np.empty((4,) + t.shape)
-        for k in np.unique(index):
+        # Not np.unique, which imports numpy.ma on its first call (0.08 s).
+        for k in np.flatnonzero(np.bincount(index)):
             mask = index == k
             seg = self._segments[k]
             out[:, mask] = seg.evaluate(t[mask] - seg.t0)

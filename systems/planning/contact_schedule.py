@@ -94,6 +94,14 @@ class ContactSchedule:
         i = np.searchsorted(self._starts, t, side="right") - 1
         return np.clip(i, 0, len(self.phases) - 1)
 
+    def phase_rows(self, t):
+        """(phase, rows) for each phase holding some of the times t, in
+        order: rows is the boolean mask of its times."""
+        index = self.phase_index(t)
+        # Not np.unique, which imports numpy.ma on its first call (0.08 s).
+        for i in np.flatnonzero(np.bincount(index)):
+            yield self.phases[i], index == i
+
     def phase_at(self, t: float) -> Phase:
         return self.phases[int(self.phase_index(t))]
 

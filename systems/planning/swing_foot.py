@@ -81,11 +81,8 @@ def sample_feet(schedule, t, clearance=DEFAULT_CLEARANCE, foot_height=0.0):
         {"left": (M, 3), "right": (M, 3)} positions in the world (m).
     """
     t = np.asarray(t, dtype=float)
-    index = schedule.phase_index(t)
     feet = {side: np.empty((len(t), 3)) for side in ("left", "right")}
-    for i in np.unique(index):
-        rows = index == i
-        phase = schedule.phases[i]
+    for phase, rows in schedule.phase_rows(t):
         for side, p_WFoot in feet.items():
             p_WFoot[rows, :2] = phase.left if side == "left" else phase.right
             p_WFoot[rows, 2] = foot_height
