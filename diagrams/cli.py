@@ -2,6 +2,7 @@
 each command runs is in ``commands.py``)."""
 
 import argparse
+import atexit
 import os
 import sys
 
@@ -404,5 +405,18 @@ def main(argv=None) -> int:
         return 130
 
 
+def run() -> None:
+    """The ``zmpwalk`` console script: ``main``, then the exit handlers and
+    an exit that skips the interpreter's teardown of pydrake's modules and
+    objects (0.1 s after a walk). Nothing needs it by then: a command has
+    written, closed and renamed its files, and stopped its figure process
+    and any Dask cluster, before it returns."""
+    status = main()
+    atexit._run_exitfuncs()  # what a normal exit runs first (logging's, ...)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

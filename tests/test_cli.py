@@ -5,6 +5,7 @@ import argparse
 import csv
 import importlib.metadata
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +16,7 @@ import pytest
 from zmpwalk.diagrams.cli import main, make_parser
 from zmpwalk.diagrams.cli_help import METHOD_HELP, ROBOTS
 from zmpwalk.diagrams.command_options import default_folder
+from zmpwalk.diagrams.commands import EXIT_BAD_INPUT
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 from zmpwalk.diagrams.options import load_options
@@ -580,3 +582,30 @@ def test_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith(f"error: --scheduler {address}: cannot reach the scheduler")
     assert not out.exists()
+
+
+def test_console_script_flushes_its_output_and_keeps_the_status(tmp_path):
+    """``run`` ends the process without the interpreter's teardown: output
+    block-buffered into a pipe still arrives whole, the written results are
+    complete, and the status is main's."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+    command = [sys.executable, "-m", "zmpwalk.diagrams.cli"]
+    out = tmp_path / "kim"
+    done = subprocess.run(
+        [*command, "pattern", "kim-three-steps", "--method", "convolution-exact"]
+        + ["--out", str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.rstrip().endswith(f"results written to {out}")
+    assert json.loads((out / "metrics.json").read_text())
+    bad = subprocess.run(
+        [*command, "pattern", str(tmp_path / "missing.yaml"), "--method", "preview"],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert bad.returncode == EXIT_BAD_INPUT
+    assert bad.stderr.startswith("error: ") and bad.stderr.count("\n") == 1
