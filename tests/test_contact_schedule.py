@@ -194,3 +194,18 @@ def test_sampled_port_reads_the_table(kim):
         context.SetTime(t[k] + 1e-12)
         expected = contact_schedule_vector(schedule.phase_at(t[k]), t[k])
         np.testing.assert_array_equal(port.Eval(context), np.asarray(expected))
+
+
+def test_phase_rows_partition_the_samples_by_phase(kim):
+    """Each sample falls in exactly one (phase, rows) pair, the phase that
+    holds it; the phases come in order, with none that holds no sample;
+    the times need not be sorted."""
+    schedule = ContactSchedule.FromScenario(kim)
+    t = np.random.default_rng(0).uniform(-1.0, schedule.duration + 1.0, 500)
+    pairs = list(schedule.phase_rows(t))
+    covered = np.sum([rows for _, rows in pairs], axis=0)
+    np.testing.assert_array_equal(covered, np.ones(len(t)))
+    indices = [schedule.phases.index(phase) for phase, _ in pairs]
+    assert indices == sorted(set(schedule.phase_index(t)))
+    for phase, rows in pairs:
+        assert all(schedule.phase_at(float(s)) is phase for s in t[rows])
