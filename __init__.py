@@ -12,6 +12,29 @@ use (``zmpwalk.diagrams``); the library's parts are in ``zmpwalk.systems``,
 ``zmpwalk.models`` and ``zmpwalk.diagrams``.
 """
 
+import importlib
+import sys
+
+
+def lazy_exports(package: str, modules: dict):
+    """A package's PEP 562 ``__getattr__`` and ``__dir__``: each public name
+    of ``modules`` (name -> the package's module that defines it) is
+    imported on first use, so importing one module of the package does not
+    import them all."""
+
+    def __getattr__(name):
+        if name not in modules:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        value = getattr(importlib.import_module(f"{package}.{modules[name]}"), name)
+        setattr(sys.modules[package], name, value)
+        return value
+
+    def __dir__():
+        return sorted(set(vars(sys.modules[package])) | set(modules))
+
+    return __getattr__, __dir__
+
+
 _DIAGRAMS = (
     "BalanceOptions",
     "HumanoidWalkOptions",

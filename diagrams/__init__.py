@@ -7,7 +7,7 @@ builders pull in Drake's multibody and the pattern generators, about 2 s,
 which ``zmpwalk --help`` and ``import zmpwalk`` need not wait for.
 """
 
-import importlib
+from zmpwalk import lazy_exports
 
 _MODULES = {
     "BalanceOptions": "humanoid_balance",
@@ -29,13 +29,4 @@ _MODULES = {
 __all__ = sorted(_MODULES)
 
 
-def __getattr__(name):
-    if name not in _MODULES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{_MODULES[name]}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _MODULES)

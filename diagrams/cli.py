@@ -40,8 +40,6 @@ from zmpwalk.diagrams.commands import EXIT_BAD_INPUT
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.diagrams.results import ResultsFolderError
 from zmpwalk.models.robot_file import RobotFileError
-from zmpwalk.systems.pattern.lpm_plan import PlanError
-from zmpwalk.systems.pattern.lpm_stop import StopError
 from zmpwalk.systems.planning.scenario import ScenarioError
 
 DESCRIPTION = (
@@ -385,11 +383,15 @@ def make_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv=None) -> int:
-    try:
-        args = make_parser().parse_args(argv)
-        return args.run(args)
-    except (
+def bad_input_errors() -> tuple:
+    """The errors of bad input: one line and exit status 2. Called only
+    when an error reaches ``main`` (Python evaluates an ``except`` clause's
+    expression then), so that a humanoid walk does not import the planar
+    planner's modules for their error classes (20 ms)."""
+    from zmpwalk.systems.pattern.lpm_plan import PlanError
+    from zmpwalk.systems.pattern.lpm_stop import StopError
+
+    return (
         BadInput,
         OptionsError,
         ScenarioError,
@@ -397,7 +399,14 @@ def main(argv=None) -> int:
         StopError,
         ResultsFolderError,
         RobotFileError,
-    ) as e:
+    )
+
+
+def main(argv=None) -> int:
+    try:
+        args = make_parser().parse_args(argv)
+        return args.run(args)
+    except bad_input_errors() as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

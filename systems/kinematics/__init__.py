@@ -4,36 +4,26 @@ Inside the library import from the exact module; this package re-exports the
 public names for notebooks and user code.
 """
 
-from zmpwalk.systems.kinematics.planar_ik import (
-    PlanarIkOptions,
-    PlanarIkSolution,
-    PlanarIkSolver,
-    PlanarIkTargets,
-    solve_planar_ik,
-)
-from zmpwalk.systems.kinematics.planar_ik_batch import PlanarWaistIk
-from zmpwalk.systems.kinematics.planar_ik_system import PlanarIk
-from zmpwalk.systems.kinematics.prioritized_ik import (
-    PrioritizedFactors,
-    damped_level,
-    prioritized_solve,
-)
-from zmpwalk.systems.kinematics.whole_body_ik import (
-    HumanoidCentroidalIk,
-    HumanoidPattern,
-)
+from zmpwalk import lazy_exports
 
-__all__ = [
-    "HumanoidCentroidalIk",
-    "HumanoidPattern",
-    "PlanarIk",
-    "PlanarIkOptions",
-    "PlanarIkSolution",
-    "PlanarIkSolver",
-    "PlanarIkTargets",
-    "PlanarWaistIk",
-    "PrioritizedFactors",
-    "damped_level",
-    "prioritized_solve",
-    "solve_planar_ik",
-]
+# Each public name and the module that defines it, imported on first use
+# (PEP 562): the humanoid's modules do not import the planar robot's IK.
+_MODULES = {
+    "PlanarIkOptions": "planar_ik",
+    "PlanarIkSolution": "planar_ik",
+    "PlanarIkSolver": "planar_ik",
+    "PlanarIkTargets": "planar_ik",
+    "solve_planar_ik": "planar_ik",
+    "PlanarWaistIk": "planar_ik_batch",
+    "PlanarIk": "planar_ik_system",
+    "PrioritizedFactors": "prioritized_ik",
+    "damped_level": "prioritized_ik",
+    "prioritized_solve": "prioritized_ik",
+    "HumanoidCentroidalIk": "whole_body_ik",
+    "HumanoidPattern": "whole_body_ik",
+}
+
+__all__ = sorted(_MODULES)
+
+
+__getattr__, __dir__ = lazy_exports(__name__, _MODULES)

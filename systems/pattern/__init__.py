@@ -2,7 +2,7 @@
 preview control, Drake's ZmpPlanner, and Shibuya's LIPM + LPM planner; the
 ports they share are in ``planner_ports``."""
 
-import importlib
+from zmpwalk import lazy_exports
 
 # Each public name and the module that defines it, imported on first use
 # (PEP 562): importing one module of the package does not import them all.
@@ -145,14 +145,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name):
-    module = _MODULES.get(name)
-    if module is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _MODULES)
