@@ -2,30 +2,33 @@
 plant alone, and what a walk costs besides its simulation.
 
 - **Walk against plant.** Each walk is simulated without the replay
-  recording; then its plant alone, at the same step and with the same model
-  error, replays the joint references the motors got open-loop from a
-  ``TrajectorySource``, from the same initial posture: for the humanoid's
-  default walk (kaynov-ten-steps, stabilizer, sensor noise, the 2 cm trunk
-  CoM offset) the references logged every control period (a first-order
-  hold), for planar10's shibuya-table3-lpm walk its planned joint pattern
-  (on Drake's implicit PD).
-  The walk's speed over the replay's is what the walk's systems cost;
-  measured in the same run, the ratio holds under the machine's load. Both
-  are given as realtime factors of the wall time and of the process's CPU
-  time: on a machine whose cores other work shares, the wall time counts
-  the waits and the CPU time does not. Each is the least of ``REPEATS``
-  runs, the walk's and the replay's interleaved: another process on the
-  machine can slow a single run down by more than 2x.
-- **Where the walk's time goes.** In the same runs (the humanoid's walk
-  and its bare plant alone are those of the figure above), the plant alone
+  recording, and beside it its plant alone, at the same step and with the
+  same model error, replays the joint references the motors got open-loop
+  from a ``TrajectorySource``, from the same initial posture: for the
+  humanoid's default walk (kaynov-ten-steps, stabilizer, sensor noise, the
+  2 cm trunk CoM offset) the references logged every control period in a
+  first run of the walk (a first-order hold), for planar10's
+  shibuya-table3-lpm walk its planned joint pattern (on Drake's implicit
+  PD). The walk's speed over the replay's is what the walk's systems cost.
+  The two run in lockstep (``_lockstep``): each simulator in turn advances
+  by SLICE s of simulated time, so that both see the same machine. This
+  host's speed drifts by 2x within minutes, which whole runs one after the
+  other, even interleaved, do not cancel (the ratio of the least of three
+  such runs each swung from 0.50 to 0.70 for the same code); in lockstep
+  the ratio holds within a few percent, and a plant against itself gives
+  1.00. The figures are realtime factors of the wall time and of the
+  process's CPU time (on a machine whose cores other work shares, the wall
+  time counts the waits and the CPU time does not), of the totals of
+  ``REPEATS`` lockstep rounds.
+- **Where the walk's time goes.** In the same lockstep, the plant alone
   also replays the walk's references with each of the walk's sensor groups
   added (their outputs unused): the ankle F/T sensors and their ZMP; the
   IMU (Drake's gyroscope and accelerometer, integrated every plant step,
   the noise model and the attitude filter, without the walk's
   planned-acceleration subtraction); the fall detector. Each group's cost
-  is its CPU time per simulated second over the bare plant's, the least of
-  ``REPEATS`` runs; the walk's own figure (its stabilizer, the pattern
-  sources, the logs, and all of the above) is its runs' least.
+  is its CPU time per simulated second over the bare plant's; the walk's
+  own figure counts its stabilizer, the pattern sources, the logs, and all
+  of the above.
 - **Process overhead**, each part the least of ``REPEATS`` runs.
   ``zmpwalk walk`` run as a user runs it, in a fresh
   interpreter: its wall time less its simulation's is the overhead; the
@@ -38,18 +41,25 @@ plant alone, and what a walk costs besides its simulation.
 
 import dataclasses
 import json
+import math
 import subprocess
 import sys
 import tempfile
 import time
+from functools import partial
 from pathlib import Path
 
-from pydrake.systems.analysis import Simulator
+import numpy as np
+from pydrake.systems.analysis import Simulator, SimulatorStatus
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from zmpwalk.diagrams.humanoid_loop import AddHumanoidPlant, run_humanoid
+from zmpwalk.diagrams.humanoid_loop import (
+    AddHumanoidPlant,
+    humanoid_simulator,
+    run_humanoid,
+)
 from zmpwalk.diagrams.humanoid_walk import (
     HumanoidWalkOptions,
     MakeHumanoidWalkDiagram,
@@ -59,7 +69,7 @@ from zmpwalk.diagrams.painter import Painter
 from zmpwalk.diagrams.planar_walk import (
     MakePlanarWalkDiagram,
     PlanarWalkOptions,
-    run_planar_walk,
+    planar_walk_simulator,
 )
 from zmpwalk.diagrams.walk_result import write_walk_result
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
@@ -75,6 +85,8 @@ from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 SCENARIO = "kaynov-ten-steps"
 REPEATS = 3
+SLICE = 0.25  # s of simulated time a lockstep advances each simulator by
+ENDED = SimulatorStatus.ReturnReason.kReachedTerminationCondition
 PLANAR_SCENARIO = "shibuya-table3-lpm"
 # What `zmpwalk walk` imports before it runs a humanoid walk.
 WALK_IMPORTS = (
@@ -96,11 +108,37 @@ def _feet_x(robot, context) -> float:
     return sum(x) / len(x)
 
 
-def _replay(builder, plant, robot, trajectory, set_posture, end_time) -> dict:
-    """Simulates ``plant`` (of ``robot``, in ``builder``) following the
-    desired state ``trajectory`` open-loop for ``end_time`` s from the
-    posture ``set_posture(plant_context)`` sets. Returns the simulated and
-    the wall and CPU time (s) and the distance the feet walked (m)."""
+def _lockstep(simulators: dict, end_time: float) -> dict:
+    """Advances the initialized ``simulators`` (name -> Simulator) to
+    ``end_time`` together, SLICE s of simulated time each in turn, so that
+    the host's speed, which drifts over seconds, is the same for all of
+    them; a simulator that ends early (a fall) stops there. Returns name ->
+    {simulated_s, wall_s, cpu_s}, summed over its slices."""
+    timings = {name: {"wall_s": 0.0, "cpu_s": 0.0} for name in simulators}
+    running = dict(simulators)
+    for t in np.arange(1, math.ceil(end_time / SLICE) + 1) * SLICE:
+        for name, simulator in list(running.items()):
+            status, wall, cpu = _timed(partial(simulator.AdvanceTo, min(t, end_time)))
+            timings[name]["wall_s"] += wall
+            timings[name]["cpu_s"] += cpu
+            if status.reason() == ENDED:
+                del running[name]
+    for name, simulator in simulators.items():
+        timings[name]["simulated_s"] = simulator.get_context().get_time()
+    return timings
+
+
+def _total(rounds: list) -> dict:
+    """The sums over ``rounds`` (timings dicts of simulated_s, wall_s,
+    cpu_s) of each key."""
+    return {key: sum(r[key] for r in rounds) for key in rounds[0]}
+
+
+def _replay_simulator(builder, plant, robot, trajectory, set_posture):
+    """An initialized Simulator of ``plant`` (of ``robot``, in ``builder``)
+    following the desired state ``trajectory`` open-loop from the posture
+    ``set_posture(plant_context)`` sets, and a function giving the forward
+    position of its feet's midpoint (m) in it."""
     source = builder.AddNamedSystem("joint_references", TrajectorySource(trajectory))
     builder.Connect(
         source.get_output_port(),
@@ -110,30 +148,19 @@ def _replay(builder, plant, robot, trajectory, set_posture, end_time) -> dict:
     context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
     set_posture(context)
     simulator.Initialize()
-    start = _feet_x(robot, context)
-    _, wall, cpu = _timed(lambda: simulator.AdvanceTo(end_time))
-    return {
-        "simulated_s": end_time,
-        "wall_s": wall,
-        "cpu_s": cpu,
-        "distance_m": _feet_x(robot, context) - start,
+    return simulator, lambda: _feet_x(robot, context)
+
+
+def _against(rounds: list, replay: str, plant_step: float, distance: float) -> dict:
+    """The realtime factors (wall and CPU) of the ``walk``'s and the
+    ``replay``'s totals over the lockstep ``rounds`` (each name ->
+    timings), the walk's over the replay's, one walk's simulated time and
+    the replay's ``distance``."""
+    walk, replay = (_total([r[name] for r in rounds]) for name in ("walk", replay))
+    out = {
+        "plant_time_step_s": plant_step,
+        "simulated_s": rounds[0]["walk"]["simulated_s"],
     }
-
-
-def _least(timings: list) -> dict:
-    """The first of ``timings`` (dicts of simulated_s, wall_s, cpu_s, ...)
-    with the least wall and the least CPU time of them all."""
-    least = dict(timings[0])
-    for key in ("wall_s", "cpu_s"):
-        least[key] = min(t[key] for t in timings)
-    return least
-
-
-def _against(walk: dict, replay: dict, plant_step: float) -> dict:
-    """The realtime factors (wall and CPU) of the timings ``walk`` and
-    ``replay`` (simulated_s, wall_s, cpu_s), the walk's over the replay's,
-    and the distance the replay walked."""
-    out = {"plant_time_step_s": plant_step, "simulated_s": walk["simulated_s"]}
     for name, timing in (("walk", walk), ("replay", replay)):
         for clock, key in (("", "wall_s"), ("_cpu", "cpu_s")):
             factor = timing["simulated_s"] / timing[key]
@@ -142,26 +169,24 @@ def _against(walk: dict, replay: dict, plant_step: float) -> dict:
         out[f"walk_over_replay{clock}"] = (
             out[f"walk_realtime_factor{clock}"] / out[f"replay_realtime_factor{clock}"]
         )
-    out["replay_distance_m"] = replay["distance_m"]
+    out["replay_distance_m"] = distance
     return out
 
 
-def _humanoid_replay(h, run, add_sensors=None) -> dict:
-    """``_replay`` of the plant of the humanoid walk ``h`` (with
+def _humanoid_replay(h, trajectory, add_sensors=None):
+    """``_replay_simulator`` of the plant of the humanoid walk ``h`` (with
     ``add_sensors(builder, HumanoidPlant)`` if given) replaying the desired
-    state of its ``run`` (the log, a first-order hold) from its posture."""
-    log = run.logs["desired_state"]
+    state ``trajectory`` from the walk's posture."""
     builder = DiagramBuilder()
     parts = AddHumanoidPlant(builder, h.options)
     if add_sensors is not None:
         add_sensors(builder, parts)
-    return _replay(
+    return _replay_simulator(
         builder,
         parts.plant,
         parts.robot,
-        PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data()),
+        trajectory,
         lambda c: SetHumanoidPosture(parts.plant, c, parts.robot, h.q0, h.X_WPelvis0),
-        run.simulated,
     )
 
 
@@ -173,17 +198,13 @@ def planar_walk_against_plant(
     """planar10's walk of ``scenario_name`` with ``options`` (default: the
     ``lpm`` planner, the PD + DOB servo) without the replay recording, and
     planar10 alone, its joints on Drake's implicit PD at Table II's gains
-    whatever the walk's servo, replaying the planned joint pattern, the
-    least of REPEATS interleaved runs each: ``_against``."""
+    whatever the walk's servo, replaying the planned joint pattern, in
+    lockstep ``repeats`` times: ``_against``, with the distance the
+    replay's feet walked (m, the first round's)."""
     options = dataclasses.replace(options or PlanarWalkOptions(), record=False)
-    scenario = load_scenario(scenario_name)
-    h = MakePlanarWalkDiagram(scenario, options)
-    walks, replays = [], []
+    h = MakePlanarWalkDiagram(load_scenario(scenario_name), options)
+    rounds, distance = [], None
     for _ in range(repeats):
-        (_, _, simulated, (wall, _), _), _, cpu = _timed(
-            lambda: run_planar_walk(h, scenario)
-        )
-        walks.append({"simulated_s": simulated, "wall_s": wall, "cpu_s": cpu})
         builder = DiagramBuilder()
         _, plant, _, robot = MakePlanar10Plant(
             options.plant.time_step,
@@ -191,17 +212,19 @@ def planar_walk_against_plant(
             payload=options.payload,
             discrete_contact_approximation=options.plant.discrete_contact_approximation,
         )
-        replays.append(
-            _replay(
-                builder,
-                plant,
-                robot,
-                h.pattern.JointStateTrajectory(),
-                lambda c, p=plant: p.SetPositions(c, h.pattern.motion.q[0]),
-                simulated,
-            )
+        replay, feet_x = _replay_simulator(
+            builder,
+            plant,
+            robot,
+            h.pattern.JointStateTrajectory(),
+            lambda c, p=plant: p.SetPositions(c, h.pattern.motion.q[0]),
         )
-    return _against(_least(walks), _least(replays), options.plant.time_step)
+        start = feet_x()
+        simulators = {"walk": planar_walk_simulator(h), "replay": replay}
+        rounds.append(_lockstep(simulators, h.plan.duration))
+        if distance is None:
+            distance = feet_x() - start
+    return _against(rounds, "replay", options.plant.time_step, distance)
 
 
 def _sensor_groups(options, duration):
@@ -233,43 +256,46 @@ def humanoid_walk_timings(
     options: HumanoidWalkOptions | None = None, repeats: int = REPEATS
 ) -> dict:
     """The walk of SCENARIO with ``options`` (default: the default walk)
-    without the replay recording, ``repeats`` times, each run followed by
-    its plant alone replaying the desired state its motors got (the log, a
-    first-order hold), bare and with each sensor group (module docstring).
-    The walk's timings serve both figures, so that they agree:
+    without the replay recording, and its plant alone replaying the desired
+    state its motors got in a first run (the log, a first-order hold),
+    bare and with each sensor group (module docstring), all in lockstep,
+    ``repeats`` times. From their totals:
 
-    - ``against``: the walk against its bare plant alone, the least of the
-      runs each (``_against``);
+    - ``against``: the walk against its bare plant alone (``_against``),
+      and the distance the bare replay's feet walked (m, the first
+      round's);
     - ``costs``: CPU ms per simulated second of the walk and of the bare
       plant alone (``walk``, ``plant_alone``), and each group's cost over
-      the bare plant (``ft_zmp``, ``imu``, ``fall_detector``), the least of
-      the runs each.
+      the bare plant (``ft_zmp``, ``imu``, ``fall_detector``).
     """
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
+    log = run_humanoid(h, None, SCENARIO).logs["desired_state"]
+    trajectory = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
-    walks, replays = [], {name: [] for name in variants}
-    run = None
+    rounds, distance = [], None
     for _ in range(repeats):
-        walk, _, cpu = _timed(lambda: run_humanoid(h, None, SCENARIO))
-        walks.append({"simulated_s": walk.simulated, "wall_s": walk.wall, "cpu_s": cpu})
-        run = run or walk  # its log gives the references every replay follows
-        for name, add in variants.items():
-            replays[name].append(_humanoid_replay(h, run, add))
-    least = {name: _least(timings) for name, timings in replays.items()}
-    walk = _least(walks)
+        replays = {
+            name: _humanoid_replay(h, trajectory, add) for name, add in variants.items()
+        }
+        feet_x = replays["plant_alone"][1]
+        start = feet_x()
+        simulators = {"walk": humanoid_simulator(h)}
+        simulators.update({name: sim for name, (sim, _) in replays.items()})
+        rounds.append(_lockstep(simulators, h.duration))
+        if distance is None:
+            distance = feet_x() - start
+    total = {name: _total([r[name] for r in rounds]) for name in rounds[0]}
     per_second = {
         name: 1e3 * timing["cpu_s"] / timing["simulated_s"]
-        for name, timing in (("walk", walk), *least.items())
+        for name, timing in total.items()
     }
     costs = {"plant_alone": per_second["plant_alone"], "walk": per_second["walk"]}
     for name in variants:
         if name != "plant_alone":
             costs[name] = per_second[name] - per_second["plant_alone"]
-    return {
-        "against": _against(walk, least["plant_alone"], options.plant.time_step),
-        "costs": costs,
-    }
+    against = _against(rounds, "plant_alone", options.plant.time_step, distance)
+    return {"against": against, "costs": costs}
 
 
 def _fresh_interpreter(arguments) -> float:

@@ -305,14 +305,20 @@ def true_zmp(h: HumanoidDiagram, logs) -> np.ndarray:
     return ZmpFromBaseContactWrench(wrench, p_WPelvis)[0]
 
 
+def humanoid_simulator(h: HumanoidDiagram) -> Simulator:
+    """An initialized Simulator of ``h`` in its initial posture."""
+    simulator = Simulator(h.diagram)
+    plant_context = h.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    SetHumanoidPosture(h.plant, plant_context, h.robot, h.q0, h.X_WPelvis0)
+    simulator.Initialize()
+    return simulator
+
+
 def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
     """Simulates ``h`` from its initial posture for ``h.duration`` (a fall
     ends it), recording the replay in ``meshcat`` if the options say so."""
-    simulator = Simulator(h.diagram)
-    context = simulator.get_mutable_context()
-    plant_context = h.plant.GetMyMutableContextFromRoot(context)
-    SetHumanoidPosture(h.plant, plant_context, h.robot, h.q0, h.X_WPelvis0)
-    simulator.Initialize()
+    simulator = humanoid_simulator(h)
+    context = simulator.get_context()
     simulated, wall, replay = simulate_recorded(
         simulator,
         h.duration,

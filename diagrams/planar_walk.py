@@ -336,6 +336,23 @@ def simulate_planar_walk(
     return planar_walk_result(scenario, h, *run_planar_walk(h, scenario, meshcat))
 
 
+def planar_walk_simulator(h: PlanarWalkHandles) -> Simulator:
+    """An initialized Simulator of the walk ``h`` in the planned posture of
+    t = 0, at rest, the DOB (if any) estimating the torques that hold it."""
+    simulator = Simulator(h.diagram)
+    context = simulator.get_mutable_context()
+    h.plant.SetPositions(
+        h.plant.GetMyMutableContextFromRoot(context), h.pattern.motion.q[0]
+    )
+    if h.control.servo is not None and h.options.servo == "pd-dob":
+        servo_context = h.control.servo.GetMyMutableContextFromRoot(context)
+        h.control.servo.SetDisturbanceEstimate(
+            servo_context, h.pattern.joint_torques[0]
+        )
+    simulator.Initialize()
+    return simulator
+
+
 def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
     """Simulates the walk ``h`` of ``scenario`` from the planned posture of
     t = 0, at rest, until the plan ends or the robot falls, recording the
@@ -343,18 +360,8 @@ def run_planar_walk(h: PlanarWalkHandles, scenario: Scenario, meshcat=None):
     SignalSamples; when the robot fell, s, or None; the simulated time, s; (the
     wall time, the CPU time) of the simulation, s; the replay's HTML or
     None)."""
-    simulator = Simulator(h.diagram)
-    context = simulator.get_mutable_context()
-    plant_context = h.plant.GetMyMutableContextFromRoot(context)
-    # Start in the planned posture of t = 0, at rest, the DOB estimating the
-    # torques that hold it.
-    h.plant.SetPositions(plant_context, h.pattern.motion.q[0])
-    if h.control.servo is not None and h.options.servo == "pd-dob":
-        servo_context = h.control.servo.GetMyMutableContextFromRoot(context)
-        h.control.servo.SetDisturbanceEstimate(
-            servo_context, h.pattern.joint_torques[0]
-        )
-    simulator.Initialize()
+    simulator = planar_walk_simulator(h)
+    context = simulator.get_context()
     cpu = time.process_time()
     simulated, wall, replay = simulate_recorded(
         simulator,
