@@ -35,7 +35,6 @@ feet, and the hip attitude loop (Kaynov Sec. IV-B and IV-C, eq. 18).
   +-hip_limit.
 """
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from zmpwalk.models.robot_file import SIDES
@@ -108,8 +107,13 @@ class StabilizerJointCorrections(LeafSystem):
         # ankle_pitch, ankle_roll] of each side, and their axes' signs.
         roles = ("hip_roll", "hip_pitch", "ankle_pitch", "ankle_roll")
         keys = [(side, role) for side in SIDES for role in roles]
-        self._indices = np.array([joints[key] for key in keys])
-        self._signs = np.array([float(signs.get(key, 1.0)) for key in keys])
+        # (index into the correction, sign) of each, in Python ints and floats:
+        # the update writes one list, as numpy on 8 values costs more than
+        # the arithmetic.
+        self._placement = [
+            (int(joints[key]), float(signs.get(key, 1.0))) for key in keys
+        ]
+        self._size = 2 * joint_count
         self._command_port = self.DeclareVectorInputPort("ankle_command", 2)
         self._shares_port = self.DeclareVectorInputPort("foot_shares", 2)
         self._attitude_port = self.DeclareVectorInputPort("trunk_roll_pitch", 2)
@@ -145,11 +149,13 @@ class StabilizerJointCorrections(LeafSystem):
             min(limit, max(-limit, u))
             for u in self._command_port.Eval(context).tolist()
         )
-        if self._rate > 0.0 and context.get_time() >= self._start:
-            limit = self._hip_limit
-            for i, angle in enumerate(self._attitude_port.Eval(context).tolist()):
-                hips[i] = min(limit, max(-limit, hips[i] + self._rate * angle))
         roll, pitch = hips.tolist()
+        if self._rate > 0.0 and context.get_time() >= self._start:
+            limit, rate = self._hip_limit, self._rate
+            roll_error, pitch_error = self._attitude_port.Eval(context).tolist()
+            roll = min(limit, max(-limit, roll + rate * roll_error))
+            pitch = min(limit, max(-limit, pitch + rate * pitch_error))
+            hips[:] = (roll, pitch)
         values = [
             roll,
             pitch,
@@ -160,5 +166,7 @@ class StabilizerJointCorrections(LeafSystem):
             -w_l * u_x,
             w_l * u_y,
         ]
-        out[:] = 0.0
-        out[self._indices] = self._signs * values
+        correction = [0.0] * self._size
+        for (i, sign), value in zip(self._placement, values):
+            correction[i] = sign * value
+        out[:] = correction

@@ -158,28 +158,25 @@ class AttitudeEstimator(LeafSystem):
         p = self._p
         x = discrete_state.get_mutable_value(self._filter_group)
         b = discrete_state.get_mutable_value(self._bias_group)
-        w = self._gyro_port.Eval(context)
-        f = self._accel_port.Eval(context)
-        fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+        # Python floats: numpy's scalars would cost more than the arithmetic.
+        wx, wy, wz = self._gyro_port.Eval(context).tolist()
+        fx, fy, fz = self._accel_port.Eval(context).tolist()
+        vx, vy, vz, sx, sy, sz, n, started = x.tolist()
+        bx, by, bz = b.tolist()
         norm_f = math.sqrt(fx * fx + fy * fy + fz * fz)
-        vx, vy, vz = float(x[0]), float(x[1]), float(x[2])
         if context.get_time() < self._alignment_delay:
             # Not started (x[7] stays 0): the accelerometer's tilt.
             if norm_f > 0.0:
                 vx, vy, vz = fx / norm_f, fy / norm_f, fz / norm_f
-            x[0], x[1], x[2] = vx, vy, vz
-            attitude = discrete_state.get_mutable_value(self._attitude_group)
-            attitude[0] = math.atan2(vy, vz)
-            attitude[1] = math.atan2(-vx, math.sqrt(vy * vy + vz * vz))
-            discrete_state.get_mutable_value(self._rate_group)[:] = w - b
+            x[:3] = (vx, vy, vz)
+            self._output(discrete_state, (vx, vy, vz), (wx - bx, wy - by, wz - bz))
             return
-        aligning = x[6] < self._alignment_samples
+        aligning = n < self._alignment_samples
         if aligning:
-            x[3:6] += w
-            x[6] += 1.0
-            b[:] = x[3:6] / x[6]
-        if x[7] == 0.0:  # first sample: start level with the accelerometer
-            x[7] = 1.0
+            sx, sy, sz, n = sx + wx, sy + wy, sz + wz, n + 1.0
+            bx, by, bz = sx / n, sy / n, sz / n
+        if started == 0.0:  # first sample: start level with the accelerometer
+            started = 1.0
             if norm_f > 0.0:
                 vx, vy, vz = fx / norm_f, fy / norm_f, fz / norm_f
         else:
@@ -189,26 +186,32 @@ class AttitudeEstimator(LeafSystem):
                 ex, ey, ez = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
             dt = p.period
             # 1/n: a running mean of the first samples, then alignment_kp.
-            kp = max(p.alignment_kp, 1.0 / (x[6] * dt)) if aligning else p.kp
+            kp = max(p.alignment_kp, 1.0 / (n * dt)) if aligning else p.kp
             ki_dt = 0.0 if aligning else p.ki * dt
-            wx = float(w[0] - b[0]) + kp * ex
-            wy = float(w[1] - b[1]) + kp * ey
-            wz = float(w[2] - b[2]) + kp * ez
-            b[0] -= ki_dt * ex
-            b[1] -= ki_dt * ey
-            b[2] -= ki_dt * ez
+            ux = (wx - bx) + kp * ex
+            uy = (wy - by) + kp * ey
+            uz = (wz - bz) + kp * ez
+            bx, by, bz = bx - ki_dt * ex, by - ki_dt * ey, bz - ki_dt * ez
             vx, vy, vz = (
-                vx + dt * (vy * wz - vz * wy),
-                vy + dt * (vz * wx - vx * wz),
-                vz + dt * (vx * wy - vy * wx),
+                vx + dt * (vy * uz - vz * uy),
+                vy + dt * (vz * ux - vx * uz),
+                vz + dt * (vx * uy - vy * ux),
             )
             norm_v = math.sqrt(vx * vx + vy * vy + vz * vz)
             vx, vy, vz = vx / norm_v, vy / norm_v, vz / norm_v
-        x[0], x[1], x[2] = vx, vy, vz
-        attitude = discrete_state.get_mutable_value(self._attitude_group)
-        attitude[0] = math.atan2(vy, vz)
-        attitude[1] = math.atan2(-vx, math.sqrt(vy * vy + vz * vz))
-        discrete_state.get_mutable_value(self._rate_group)[:] = w - b
+        x[:] = (vx, vy, vz, sx, sy, sz, n, started)
+        b[:] = (bx, by, bz)
+        self._output(discrete_state, (vx, vy, vz), (wx - bx, wy - by, wz - bz))
+
+    def _output(self, discrete_state, v, rate):
+        """Writes the roll and pitch of the gravity direction ``v`` and the
+        bias-corrected ``rate``."""
+        vx, vy, vz = v
+        discrete_state.get_mutable_value(self._attitude_group)[:] = (
+            math.atan2(vy, vz),
+            math.atan2(-vx, math.sqrt(vy * vy + vz * vz)),
+        )
+        discrete_state.get_mutable_value(self._rate_group)[:] = rate
 
 
 @dataclasses.dataclass

@@ -75,9 +75,10 @@ def QuaternionBaseTrunkPose(position_start):
     i = int(position_start)
 
     def trunk_pose(q):
-        w, x, y, z = q[i], q[i + 1], q[i + 2], q[i + 3]
+        # Python floats: numpy's scalars would cost more than the arithmetic.
+        w, x, y, z, _, _, height = q[i : i + 7].tolist()
         r_zz = (w * w - x * x - y * y + z * z) / (w * w + x * x + y * y + z * z)
-        return q[i + 6], math.acos(min(1.0, max(-1.0, r_zz)))
+        return height, math.acos(min(1.0, max(-1.0, r_zz)))
 
     return trunk_pose
 
