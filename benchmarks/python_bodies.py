@@ -20,10 +20,8 @@ of a first run of the real walk. Prints a markdown table.
 import contextlib
 import dataclasses
 
-from pydrake.trajectories import PiecewisePolynomial
-
 from zmpwalk.diagrams import bench_walks
-from zmpwalk.diagrams.humanoid_loop import humanoid_simulator, run_humanoid
+from zmpwalk.diagrams.humanoid_loop import humanoid_simulator
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, MakeHumanoidWalkDiagram
 from zmpwalk.systems.control.stabilizer_joints import StabilizerJointCorrections
 from zmpwalk.systems.planning.scenario import load_scenario
@@ -77,8 +75,7 @@ def main():
         with _bodies(body):
             walks[name] = MakeHumanoidWalkDiagram(scenario, options)
     h = walks["walk"]
-    log = run_humanoid(h, None, bench_walks.SCENARIO).logs["desired_state"]
-    trajectory = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
+    trajectory = bench_walks.humanoid_references(h)
     rounds = []
     for _ in range(ROUNDS):
         simulators = {"plant alone": bench_walks._humanoid_replay(h, trajectory)[0]}

@@ -151,12 +151,12 @@ def _replay_simulator(builder, plant, robot, trajectory, set_posture):
     return simulator, lambda: _feet_x(robot, context)
 
 
-def _against(rounds: list, replay: str, plant_step: float, distance: float) -> dict:
+def _against(rounds: list, replay_name: str, plant_step: float, distance: float):
     """The realtime factors (wall and CPU) of the ``walk``'s and the
-    ``replay``'s totals over the lockstep ``rounds`` (each name ->
+    ``replay_name``'s totals over the lockstep ``rounds`` (each name ->
     timings), the walk's over the replay's, one walk's simulated time and
     the replay's ``distance``."""
-    walk, replay = (_total([r[name] for r in rounds]) for name in ("walk", replay))
+    walk, replay = (_total([r[n] for r in rounds]) for n in ("walk", replay_name))
     out = {
         "plant_time_step_s": plant_step,
         "simulated_s": rounds[0]["walk"]["simulated_s"],
@@ -171,6 +171,13 @@ def _against(rounds: list, replay: str, plant_step: float, distance: float) -> d
         )
     out["replay_distance_m"] = distance
     return out
+
+
+def humanoid_references(h):
+    """The desired state the motors of the humanoid walk ``h`` got in a run
+    of it (its log, a first-order hold): what its plant alone replays."""
+    log = run_humanoid(h, None, SCENARIO).logs["desired_state"]
+    return PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
 
 
 def _humanoid_replay(h, trajectory, add_sensors=None):
@@ -200,10 +207,10 @@ def planar_walk_against_plant(
     planar10 alone, its joints on Drake's implicit PD at Table II's gains
     whatever the walk's servo, replaying the planned joint pattern, in
     lockstep ``repeats`` times: ``_against``, with the distance the
-    replay's feet walked (m, the first round's)."""
+    replay's feet walked (m; every round's is the same)."""
     options = dataclasses.replace(options or PlanarWalkOptions(), record=False)
     h = MakePlanarWalkDiagram(load_scenario(scenario_name), options)
-    rounds, distance = [], None
+    rounds = []
     for _ in range(repeats):
         builder = DiagramBuilder()
         _, plant, _, robot = MakePlanar10Plant(
@@ -222,8 +229,7 @@ def planar_walk_against_plant(
         start = feet_x()
         simulators = {"walk": planar_walk_simulator(h), "replay": replay}
         rounds.append(_lockstep(simulators, h.plan.duration))
-        if distance is None:
-            distance = feet_x() - start
+        distance = feet_x() - start
     return _against(rounds, "replay", options.plant.time_step, distance)
 
 
@@ -262,18 +268,17 @@ def humanoid_walk_timings(
     ``repeats`` times. From their totals:
 
     - ``against``: the walk against its bare plant alone (``_against``),
-      and the distance the bare replay's feet walked (m, the first
-      round's);
+      and the distance the bare replay's feet walked (m; every round's is
+      the same);
     - ``costs``: CPU ms per simulated second of the walk and of the bare
       plant alone (``walk``, ``plant_alone``), and each group's cost over
       the bare plant (``ft_zmp``, ``imu``, ``fall_detector``).
     """
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
-    log = run_humanoid(h, None, SCENARIO).logs["desired_state"]
-    trajectory = PiecewisePolynomial.FirstOrderHold(log.sample_times(), log.data())
+    trajectory = humanoid_references(h)
     variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
-    rounds, distance = [], None
+    rounds = []
     for _ in range(repeats):
         replays = {
             name: _humanoid_replay(h, trajectory, add) for name, add in variants.items()
@@ -283,8 +288,7 @@ def humanoid_walk_timings(
         simulators = {"walk": humanoid_simulator(h)}
         simulators.update({name: sim for name, (sim, _) in replays.items()})
         rounds.append(_lockstep(simulators, h.duration))
-        if distance is None:
-            distance = feet_x() - start
+        distance = feet_x() - start
     total = {name: _total([r[name] for r in rounds]) for name in rounds[0]}
     per_second = {
         name: 1e3 * timing["cpu_s"] / timing["simulated_s"]

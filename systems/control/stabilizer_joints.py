@@ -113,7 +113,6 @@ class StabilizerJointCorrections(LeafSystem):
         self._placement = [
             (int(joints[key]), float(signs.get(key, 1.0))) for key in keys
         ]
-        self._size = 2 * joint_count
         self._command_port = self.DeclareVectorInputPort("ankle_command", 2)
         self._shares_port = self.DeclareVectorInputPort("foot_shares", 2)
         self._attitude_port = self.DeclareVectorInputPort("trunk_roll_pitch", 2)
@@ -166,7 +165,7 @@ class StabilizerJointCorrections(LeafSystem):
             -w_l * u_x,
             w_l * u_y,
         ]
-        correction = [0.0] * self._size
+        correction = [0.0] * len(out)
         for (i, sign), value in zip(self._placement, values):
             correction[i] = sign * value
         out[:] = correction
