@@ -25,13 +25,13 @@ from pathlib import Path
 import pandas as pd
 from pydrake.common.yaml import yaml_load_typed
 
-from zmpwalk.diagrams.command_options import RESULTS_ROOT
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions, simulate_balance
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, simulate_humanoid_walk
 from zmpwalk.diagrams.options import options_text
-from zmpwalk.diagrams.study_file import load_study
-from zmpwalk.diagrams.study_margin import Margin
-from zmpwalk.diagrams.study_run import run_study
+from zmpwalk.diagrams.results.folders import RESULTS_ROOT
+from zmpwalk.diagrams.studies.margin import Margin
+from zmpwalk.diagrams.studies.study_file import load_study
+from zmpwalk.diagrams.studies.study_run import run_study
 from zmpwalk.systems.planning.scenario import load_scenario
 
 SCENARIO = "kaynov-ten-steps"

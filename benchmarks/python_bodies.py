@@ -20,7 +20,7 @@ of a first run of the real walk. Prints a markdown table.
 import contextlib
 import dataclasses
 
-from zmpwalk.diagrams import bench_walks
+from zmpwalk.benchmarks import bench_walks
 from zmpwalk.diagrams.humanoid_loop import humanoid_simulator
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, MakeHumanoidWalkDiagram
 from zmpwalk.systems.control.stabilizer_joints import StabilizerJointCorrections

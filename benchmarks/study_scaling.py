@@ -13,8 +13,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from zmpwalk.diagrams.study_file import load_study
-from zmpwalk.diagrams.study_run import run_study
+from zmpwalk.diagrams.studies.study_file import load_study
+from zmpwalk.diagrams.studies.study_run import run_study
 
 # Columns that differ between two runs of the same point: the wall times and
 # which worker ran it.

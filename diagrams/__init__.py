@@ -18,12 +18,12 @@ _MODULES = {
     "MakePlanarWalkDiagram": "planar_walk",
     "OptionsError": "options",
     "PlanarWalkOptions": "planar_walk",
-    "WalkResult": "walk_result",
+    "WalkResult": "results.walk_result",
     "load_options": "options",
     "simulate_balance": "humanoid_balance",
     "simulate_humanoid_walk": "humanoid_walk",
     "simulate_planar_walk": "planar_walk",
-    "write_walk_result": "walk_result",
+    "write_walk_result": "results.walk_result",
 }
 
 __all__ = sorted(_MODULES)

@@ -4,7 +4,7 @@ attitude test, Fig. 8) or both hip pitch references (``"hip"``, the ZMP test,
 Fig. 9), with the sensors and the stabilizer of ``humanoid_loop``.
 
 ``MakeHumanoidBalanceDiagram`` builds it, ``simulate_balance`` runs it and
-measures it (``humanoid_balance_metrics``).
+measures it (``results.balance_metrics``).
 
 The default 0.1 Hz is a quasi-static reading of the paper's "static test"
 (Fig. 8's time axis is not available): the ZMP's dynamic term
@@ -43,8 +43,8 @@ from zmpwalk.diagrams.humanoid_options import (
     standing_time,
 )
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.diagrams.replay import replay_recorder
-from zmpwalk.diagrams.walk_result import WalkResult
+from zmpwalk.diagrams.results.replay import replay_recorder
+from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES, load_robot_file
 from zmpwalk.systems.control.stabilizer import StabilizerParams
@@ -289,10 +289,10 @@ def simulate_balance(options: BalanceOptions | None = None, meshcat=None) -> Wal
             meshcat, a private one on a free local port records the replay.
 
     Returns a WalkResult with the log, the metrics
-    (``humanoid_balance_metrics``), ``balance.png`` (Fig. 8 or 9), the
+    (``results.balance_metrics``), ``balance.png`` (Fig. 8 or 9), the
     replay and the options as they ran (the loops resolved).
     """
-    from zmpwalk.diagrams.humanoid_balance_metrics import balance_result
+    from zmpwalk.diagrams.results.balance_metrics import balance_result
 
     options = options or BalanceOptions()
     if meshcat is None and options.record:

@@ -22,8 +22,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import Adder
 
 from zmpwalk.diagrams.humanoid_options import HumanoidLoopOptions
-from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
-from zmpwalk.diagrams.walk_result import simulate_recorded
+from zmpwalk.diagrams.results.signal_log import FindLogs, LogSignals
+from zmpwalk.diagrams.results.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import RobotFigures

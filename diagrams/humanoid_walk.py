@@ -19,7 +19,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from zmpwalk.diagrams.humanoid_log import columns_and_metrics, design_metrics
 from zmpwalk.diagrams.humanoid_loop import (
     N_JOINT_STATE,
     AddHumanoidLogsAndPorts,
@@ -36,11 +35,12 @@ from zmpwalk.diagrams.humanoid_options import (
     stabilizer_on,
     standing_time,
 )
-from zmpwalk.diagrams.humanoid_plots import walk_figure
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.diagrams.painter import LazyFigures
-from zmpwalk.diagrams.replay import replay_recorder
-from zmpwalk.diagrams.walk_result import WalkResult
+from zmpwalk.diagrams.results.humanoid_log import columns_and_metrics, design_metrics
+from zmpwalk.diagrams.results.humanoid_plots import walk_figure
+from zmpwalk.diagrams.results.painter import LazyFigures
+from zmpwalk.diagrams.results.replay import replay_recorder
+from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import load_robot_file
 from zmpwalk.systems.disturbance.push import (

@@ -14,6 +14,8 @@ import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 OPTIONS_FILE = "options.yaml"
+# The scenario a walk runs when it is given none, by robot kind.
+DEFAULT_SCENARIOS = {"humanoid": "kaynov-ten-steps", "planar10": "shibuya-table3-lpm"}
 
 
 class OptionsError(ValueError):

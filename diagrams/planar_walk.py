@@ -33,10 +33,10 @@ from zmpwalk.diagrams.planar_disturbance import (
     KneeWindow,
     StanceKneeWindow,
 )
-from zmpwalk.diagrams.planar_log import planar_walk_result
-from zmpwalk.diagrams.replay import replay_recorder
-from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
-from zmpwalk.diagrams.walk_result import WalkResult, simulate_recorded
+from zmpwalk.diagrams.results.planar_log import planar_walk_result
+from zmpwalk.diagrams.results.replay import replay_recorder
+from zmpwalk.diagrams.results.signal_log import FindLogs, LogSignals
+from zmpwalk.diagrams.results.walk_result import WalkResult, simulate_recorded
 from zmpwalk.models.planar10 import SOLE, MakePlanar10Plant
 from zmpwalk.models.planar10_actuators import TABLE_II_GAINS
 from zmpwalk.systems.control.joint_inertia import WalkJointInertiaRange

@@ -1,10 +1,10 @@
-"""Tests of the walk benchmarks (zmpwalk.diagrams.bench_walks)."""
+"""Tests of the walk benchmarks (zmpwalk.benchmarks.bench_walks)."""
 
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus, LeafSystem
 
-from zmpwalk.diagrams.bench_walks import _lockstep, planar_walk_against_plant
+from zmpwalk.benchmarks.bench_walks import _lockstep, planar_walk_against_plant
 from zmpwalk.diagrams.planar_walk import PlanarWalkOptions, simulate_planar_walk
 from zmpwalk.systems.planning.scenario import load_scenario
 

@@ -13,22 +13,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from zmpwalk.diagrams.cli import main, make_parser
-from zmpwalk.diagrams.cli_help import METHOD_HELP, ROBOTS
-from zmpwalk.diagrams.command_options import default_folder
-from zmpwalk.diagrams.commands import EXIT_BAD_INPUT
+from zmpwalk.diagrams.cli.commands import EXIT_BAD_INPUT
+from zmpwalk.diagrams.cli.flags import default_folder
+from zmpwalk.diagrams.cli.help import METHOD_HELP, ROBOTS
+from zmpwalk.diagrams.cli.main import main, make_parser
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 from zmpwalk.diagrams.options import load_options
 from zmpwalk.diagrams.planar_walk import PlanarWalkOptions
-from zmpwalk.diagrams.results import significant
+from zmpwalk.diagrams.results.folders import significant
 from zmpwalk.systems.pattern.generators import METHODS
 from zmpwalk.systems.planning.scenario import SCENARIO_DIR, builtin_scenarios
 
 
 def run_cli(*args):
     return subprocess.run(
-        [sys.executable, "-m", "zmpwalk.diagrams.cli", *args],
+        [sys.executable, "-m", "zmpwalk.diagrams.cli.main", *args],
         capture_output=True,
         text=True,
     )
@@ -525,7 +525,7 @@ def test_balance_zmp_step_writes_the_reference_and_measured_zmp(tmp_path):
 def test_planar10_servo_flags_set_the_walk_options():
     """--servo, --nominal-inertia, --payload and --knee-disturbance land in
     PlanarWalkOptions; the knee step keeps its default support."""
-    from zmpwalk.diagrams.command_options import walk_options
+    from zmpwalk.diagrams.cli.flags import walk_options
 
     args = make_parser().parse_args(
         "walk --robot planar10 --servo pd-no-dob --nominal-inertia mass-matrix "
@@ -589,7 +589,7 @@ def test_console_script_flushes_its_output_and_keeps_the_status(tmp_path):
     block-buffered into a pipe still arrives whole, the written results are
     complete, and the status is main's."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
-    command = [sys.executable, "-m", "zmpwalk.diagrams.cli"]
+    command = [sys.executable, "-m", "zmpwalk.diagrams.cli.main"]
     out = tmp_path / "kim"
     done = subprocess.run(
         [*command, "pattern", "kim-three-steps", "--method", "convolution-exact"]

@@ -11,13 +11,13 @@ from pydrake.systems.primitives import ConstantVectorSource
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
-from zmpwalk.systems.control.compliance_feedforward import (
+from zmpwalk.systems.kinematics.whole_body_ik import HumanoidCentroidalIk
+from zmpwalk.systems.kinematics.whole_body_motion import MotionFromPositions
+from zmpwalk.systems.pattern.compliance_feedforward import (
     CalcFeedforwardTorques,
     DeflectionCompensation,
     FootLoadShares,
 )
-from zmpwalk.systems.kinematics.whole_body_ik import HumanoidCentroidalIk
-from zmpwalk.systems.kinematics.whole_body_motion import MotionFromPositions
 from zmpwalk.systems.pattern.multibody_zmp import CalcGroundWrench
 from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,

@@ -1,10 +1,10 @@
-"""The humanoid's figures (zmpwalk.diagrams.humanoid_plots), on a synthetic
+"""The humanoid's figures (zmpwalk.diagrams.results.humanoid_plots), on a synthetic
 log: what a reader must see at a glance is there."""
 
 import numpy as np
 import pytest
 
-from zmpwalk.diagrams.humanoid_plots import balance_figure, walk_figure
+from zmpwalk.diagrams.results.humanoid_plots import balance_figure, walk_figure
 from zmpwalk.systems.planning.scenario import load_scenario
 from zmpwalk.systems.planning.zmp_reference import ZmpReference
 

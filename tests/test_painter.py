@@ -1,5 +1,5 @@
 """Figures drawn when first read, or in a second process
-(zmpwalk.diagrams.painter): the same file either way, the second process's
+(zmpwalk.diagrams.results.painter): the same file either way, the second process's
 errors raised in the first, and the results folder still written whole."""
 
 from functools import partial
@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from zmpwalk.diagrams import walk_result
-from zmpwalk.diagrams.humanoid_plots import walk_figure
-from zmpwalk.diagrams.painter import LazyFigures, Painter, save_figures
-from zmpwalk.diagrams.walk_result import WalkResult, write_walk_result
+from zmpwalk.diagrams.results import walk_result
+from zmpwalk.diagrams.results.humanoid_plots import walk_figure
+from zmpwalk.diagrams.results.painter import LazyFigures, Painter, save_figures
+from zmpwalk.diagrams.results.walk_result import WalkResult, write_walk_result
 from zmpwalk.systems.planning.scenario import load_scenario
 from zmpwalk.systems.planning.zmp_reference import ZmpReference
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 
-from zmpwalk.diagrams.cli import EXIT_BAD_INPUT, main
+from zmpwalk.diagrams.cli.main import EXIT_BAD_INPUT, main
 from zmpwalk.diagrams.planar_disturbance import KneeDisturbance
 from zmpwalk.diagrams.planar_walk import (
     FALL_HEIGHT,
@@ -19,7 +19,7 @@ from zmpwalk.diagrams.planar_walk import (
     PlanarWalkOptions,
     simulate_planar_walk,
 )
-from zmpwalk.diagrams.walk_result import run_with_progress
+from zmpwalk.diagrams.results.walk_result import run_with_progress
 from zmpwalk.models.contact import LOADED_FOOT_FORCE
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE
 from zmpwalk.systems.control.joint_servo import TABLE_II_KP

@@ -1,4 +1,4 @@
-"""The progress line of the long commands (zmpwalk.diagrams.progress) and of
+"""The progress line of the long commands (zmpwalk.diagrams.results.progress) and of
 the walks (walk_result.run_with_progress). Time is a fake clock here: no
 assertion depends on how fast the machine is."""
 
@@ -9,9 +9,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 from pydrake.systems.primitives import ConstantVectorSource
 
-from zmpwalk.diagrams import progress
-from zmpwalk.diagrams.progress import ProgressLine, run_steps
-from zmpwalk.diagrams.walk_result import run_with_progress
+from zmpwalk.diagrams.results import progress
+from zmpwalk.diagrams.results.progress import ProgressLine, run_steps
+from zmpwalk.diagrams.results.walk_result import run_with_progress
 
 
 class _Terminal(io.StringIO):

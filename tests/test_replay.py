@@ -1,4 +1,4 @@
-"""Meshcat for the walks (zmpwalk.diagrams.replay): the quiet private
+"""Meshcat for the walks (zmpwalk.diagrams.results.replay): the quiet private
 recorder, and the live viewer's wait for the user."""
 
 import io
@@ -6,7 +6,7 @@ import logging
 
 from pydrake.geometry import Meshcat, MeshcatParams
 
-from zmpwalk.diagrams.replay import replay_recorder, serve_until_enter
+from zmpwalk.diagrams.results.replay import replay_recorder, serve_until_enter
 
 
 def test_the_replay_recorder_says_nothing(caplog):

@@ -1,4 +1,4 @@
-"""Results folders (zmpwalk.diagrams.results): the default names, the staged
+"""Results folders (zmpwalk.diagrams.results.folders): the default names, the staged
 write that replaces a folder whole, and the number format of the tables."""
 
 import csv
@@ -8,15 +8,15 @@ import json
 import numpy as np
 import pytest
 
-from zmpwalk.diagrams import results
-from zmpwalk.diagrams.results import (
+from zmpwalk.diagrams.results import folders as results
+from zmpwalk.diagrams.results.folders import (
     ResultsFolderError,
     csv_text,
     results_folder_name,
     significant,
     staged_folder,
 )
-from zmpwalk.diagrams.walk_result import WalkResult, write_walk_result
+from zmpwalk.diagrams.results.walk_result import WalkResult, write_walk_result
 
 
 def test_folder_name_lists_what_differs_from_the_defaults():

@@ -1,12 +1,12 @@
-"""Tests of the design report (zmpwalk.diagrams.robot_report) and of the
+"""Tests of the design report (zmpwalk.diagrams.jobs.robot_report) and of the
 robot commands of the CLI: ``zmpwalk robots``, ``zmpwalk robot``, and a bad
 robot file given to ``--robot``."""
 
 import matplotlib.pyplot as plt
 import pytest
 
-from zmpwalk.diagrams.cli import main
-from zmpwalk.diagrams.robot_report import robot_report
+from zmpwalk.diagrams.cli.main import main
+from zmpwalk.diagrams.jobs.robot_report import robot_report
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 
 

@@ -1,4 +1,4 @@
-"""Tests of the one logger for a job's signals (zmpwalk.diagrams.signal_log)."""
+"""Tests of the one logger for a job's signals (zmpwalk.diagrams.results.signal_log)."""
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
@@ -6,7 +6,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from zmpwalk.diagrams.signal_log import FindLogs, LogSignals
+from zmpwalk.diagrams.results.signal_log import FindLogs, LogSignals
 
 
 def test_one_logger_holds_what_a_logger_per_signal_would():

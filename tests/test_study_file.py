@@ -1,9 +1,9 @@
-"""Study files (zmpwalk.diagrams.study_file): the typed fields a study file
+"""Study files (zmpwalk.diagrams.studies.study_file): the typed fields a study file
 gives, the built-in studies, and one line naming the field of a bad one."""
 
 import pytest
 
-from zmpwalk.diagrams.study_file import (
+from zmpwalk.diagrams.studies.study_file import (
     Range,
     StudyError,
     builtin_studies,

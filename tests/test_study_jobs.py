@@ -1,11 +1,16 @@
-"""One run of a study (zmpwalk.diagrams.study_jobs): its key, the survival
+"""One run of a study (zmpwalk.diagrams.studies.study_jobs): its key, the survival
 verdict, and a run that falls or fails returning a row, never raising."""
 
 import json
 
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 from zmpwalk.diagrams.options import options_text
-from zmpwalk.diagrams.study_jobs import RunSpec, run_task, study_defaults, survived
+from zmpwalk.diagrams.studies.study_jobs import (
+    RunSpec,
+    run_task,
+    study_defaults,
+    survived,
+)
 from zmpwalk.systems.planning.scenario import resolve_scenario_path
 
 

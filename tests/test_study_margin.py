@@ -1,11 +1,11 @@
-"""The margin search (zmpwalk.diagrams.study_margin) against a known
+"""The margin search (zmpwalk.diagrams.studies.margin) against a known
 survival threshold."""
 
 import math
 
 import pytest
 
-from zmpwalk.diagrams.study_margin import Bisection, Margin
+from zmpwalk.diagrams.studies.margin import Bisection, Margin
 
 THRESHOLD = 0.0371  # the fake job survives up to here
 

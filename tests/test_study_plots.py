@@ -1,4 +1,4 @@
-"""A study's figures (zmpwalk.diagrams.study_plots) drawn from small tables
+"""A study's figures (zmpwalk.diagrams.studies.study_plots) drawn from small tables
 whose cells are counted by hand."""
 
 import matplotlib
@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from zmpwalk.diagrams.study_plots import (  # noqa: E402
+from zmpwalk.diagrams.studies.study_plots import (  # noqa: E402
     margin_curves,
     metric_distributions,
     survival_map,

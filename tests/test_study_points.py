@@ -1,4 +1,4 @@
-"""A study's points (zmpwalk.diagrams.study_points): the grid, cases and
+"""A study's points (zmpwalk.diagrams.studies.points): the grid, cases and
 random sample expanded into runs, parameter paths set in the options and the
 scenario, and a StudyError naming the field of a bad parameter."""
 
@@ -9,8 +9,8 @@ from pydrake.common.schema import Gaussian, Sample, Uniform
 from pydrake.common.yaml import yaml_load_typed
 
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
-from zmpwalk.diagrams.study_file import Range, StudyError, parse_study
-from zmpwalk.diagrams.study_points import StudyPoints, parse_path, range_values
+from zmpwalk.diagrams.studies.points import StudyPoints, parse_path, range_values
+from zmpwalk.diagrams.studies.study_file import Range, StudyError, parse_study
 from zmpwalk.systems.planning.scenario import parse_scenario
 
 

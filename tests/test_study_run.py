@@ -1,4 +1,4 @@
-"""Studies on Dask (zmpwalk.diagrams.study_run): each run one task, rows as
+"""Studies on Dask (zmpwalk.diagrams.studies.study_run): each run one task, rows as
 they finish, a failing run a row, a margin search that agrees with its own
 runs, a worker killed mid-study, a study interrupted and resumed, and the
 same table from a scheduler and a worker started on their own.
@@ -17,10 +17,10 @@ import time
 import pandas as pd
 import pytest
 
-from zmpwalk.diagrams.study_file import parse_study
-from zmpwalk.diagrams.study_points import StudyPoints
-from zmpwalk.diagrams.study_run import run_study
-from zmpwalk.diagrams.study_table import RUN_FILE, RUNS
+from zmpwalk.diagrams.studies.points import StudyPoints
+from zmpwalk.diagrams.studies.study_file import parse_study
+from zmpwalk.diagrams.studies.study_run import run_study
+from zmpwalk.diagrams.studies.study_table import RUN_FILE, RUNS
 
 FAST_JOB = """
 job:
@@ -40,7 +40,7 @@ SEEDS = FAST_JOB + "parameters: {grid: {seed: [0, 1, 2]}}\n"
 # worker that ran it.
 RUN_COLUMNS = ["run_time_s", "worker", "wall_time_s", "realtime_factor"]
 WAIT_S = 240.0  # s, the most a step of a test waits for its runs
-CLI = [sys.executable, "-m", "zmpwalk.diagrams.cli", "study"]
+CLI = [sys.executable, "-m", "zmpwalk.diagrams.cli.main", "study"]
 
 
 @pytest.fixture(scope="module")

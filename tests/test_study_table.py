@@ -1,12 +1,12 @@
-"""A study's table (zmpwalk.diagrams.study_table): rows from run outcomes,
+"""A study's table (zmpwalk.diagrams.studies.study_table): rows from run outcomes,
 their files, and the CSV and Parquet tables."""
 
 import json
 
 import pandas as pd
 
-from zmpwalk.diagrams.study_jobs import RunOutcome, RunSpec
-from zmpwalk.diagrams.study_table import (
+from zmpwalk.diagrams.studies.study_jobs import RunOutcome, RunSpec
+from zmpwalk.diagrams.studies.study_table import (
     finished_row,
     flatten,
     make_row,

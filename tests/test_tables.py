@@ -2,7 +2,7 @@
 
 import pytest
 
-from zmpwalk.diagrams.tables import markdown_table
+from zmpwalk.diagrams.results.tables import markdown_table
 
 
 def test_table_text():

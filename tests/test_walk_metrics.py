@@ -1,10 +1,10 @@
-"""Tests of the walk metrics that can fail (zmpwalk.diagrams.walk_metrics),
+"""Tests of the walk metrics that can fail (zmpwalk.diagrams.results.walk_metrics),
 on synthetic signals with known answers."""
 
 import numpy as np
 import pytest
 
-from zmpwalk.diagrams.walk_metrics import (
+from zmpwalk.diagrams.results.walk_metrics import (
     accel_jumps,
     feet_distance,
     percentile,

@@ -1,10 +1,13 @@
 """The shared walk figure marks and planar10's figure
-(zmpwalk.diagrams.walk_plots), on a synthetic log."""
+(zmpwalk.diagrams.results.walk_plots), on a synthetic log."""
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from zmpwalk.diagrams.walk_plots import planar_walk_figure, shade_double_supports
+from zmpwalk.diagrams.results.walk_plots import (
+    planar_walk_figure,
+    shade_double_supports,
+)
 from zmpwalk.systems.pattern.generators import reference_of
 from zmpwalk.systems.planning.contact_schedule import DOUBLE
 from zmpwalk.systems.planning.scenario import load_scenario

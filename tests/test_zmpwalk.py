@@ -10,7 +10,7 @@ import pytest
 
 import zmpwalk
 from zmpwalk.diagrams.humanoid_walk import simulate_humanoid_walk
-from zmpwalk.diagrams.walk_result import WalkResult
+from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.systems.planning.scenario import load_scenario
 
 
@@ -62,7 +62,7 @@ def test_the_humanoid_walk_does_not_import_the_planar_robots_planners():
     robot's IK and Shibuya's planner (their error classes are imported when
     an error reaches the command line)."""
     code = (
-        "import sys, zmpwalk.diagrams.cli, zmpwalk.diagrams.humanoid_walk; "
+        "import sys, zmpwalk.diagrams.cli.main, zmpwalk.diagrams.humanoid_walk; "
         "print(sorted(m for m in sys.modules if 'planar_ik' in m or 'lpm' in m))"
     )
     result = subprocess.run(

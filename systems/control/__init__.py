@@ -16,12 +16,6 @@ from zmpwalk.systems.control.ankle_zmp_lqr import (
     ZmpReferenceStep,
     zmp_step_figures,
 )
-from zmpwalk.systems.control.compliance_feedforward import (
-    CalcFeedforwardTorques,
-    DeflectionCompensation,
-    FeedforwardTorques,
-    FootLoadShares,
-)
 from zmpwalk.systems.control.compliant_ankle import (
     CompliantAnkleModel,
     KaynovPrintedModel,
@@ -83,10 +77,6 @@ __all__ = [
     "ZmpLoopSensitivity",
     "ZmpReferenceStep",
     "zmp_step_figures",
-    "CalcFeedforwardTorques",
-    "DeflectionCompensation",
-    "FeedforwardTorques",
-    "FootLoadShares",
     "FOOT_SHARES",
     "StabilizerJointCorrections",
     "DEFAULT_SERVO",

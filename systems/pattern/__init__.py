@@ -1,12 +1,18 @@
 """CoM pattern generators and walk planners: Kim's convolution sum, Kajita's
 preview control, Drake's ZmpPlanner, and Shibuya's LIPM + LPM planner; the
-ports they share are in ``planner_ports``."""
+ports they share are in ``planner_ports``; and the offline planning of the
+compliance feed-forward (the joint torques and deflections the pattern
+implies)."""
 
 from zmpwalk import lazy_exports
 
 # Each public name and the module that defines it, imported on first use
 # (PEP 562): importing one module of the package does not import them all.
 _MODULES = {
+    "CalcFeedforwardTorques": "compliance_feedforward",
+    "DeflectionCompensation": "compliance_feedforward",
+    "FeedforwardTorques": "compliance_feedforward",
+    "FootLoadShares": "compliance_feedforward",
     "ComPattern": "com_pattern",
     "cart_table_zmp": "com_pattern",
     "zmp_error": "com_pattern",
@@ -76,6 +82,10 @@ _MODULES = {
 }
 
 __all__ = [
+    "CalcFeedforwardTorques",
+    "DeflectionCompensation",
+    "FeedforwardTorques",
+    "FootLoadShares",
     "COM_PORTS",
     "DEFAULT_PREVIEW_S",
     "DEFAULT_R",

@@ -41,13 +41,13 @@ import numpy as np
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.models.planar10_contact import Planar10Contact
-from zmpwalk.systems.control.compliance_feedforward import (
+from zmpwalk.systems.kinematics.planar_ik_batch import PlanarWaistIk
+from zmpwalk.systems.kinematics.whole_body_motion import SolveWholeBodyMotion
+from zmpwalk.systems.pattern.compliance_feedforward import (
     CalcFeedforwardTorques,
     DeflectionCompensation,
     FootLoadShares,
 )
-from zmpwalk.systems.kinematics.planar_ik_batch import PlanarWaistIk
-from zmpwalk.systems.kinematics.whole_body_motion import SolveWholeBodyMotion
 from zmpwalk.systems.pattern.generators import sampled_generator
 from zmpwalk.systems.pattern.multibody_correction import CorrectForMultibody
 from zmpwalk.systems.pattern.sagittal_planner import SagittalPlan

@@ -24,16 +24,16 @@ import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.models.contact import GRAVITY
-from zmpwalk.systems.control.compliance_feedforward import (
-    CalcFeedforwardTorques,
-    DeflectionCompensation,
-    FootLoadShares,
-)
 from zmpwalk.systems.kinematics.whole_body_motion import (
     SolveWholeBodyMotion,
     WholeBodyMotion,
 )
 from zmpwalk.systems.pattern.com_pattern import ComPattern
+from zmpwalk.systems.pattern.compliance_feedforward import (
+    CalcFeedforwardTorques,
+    DeflectionCompensation,
+    FootLoadShares,
+)
 from zmpwalk.systems.pattern.generators import DEFAULT_PREVIEW_S, sampled_generator
 from zmpwalk.systems.pattern.multibody_correction import (
     CorrectForMultibody,

@@ -14,12 +14,12 @@ from functools import partial
 
 import numpy as np
 
-from zmpwalk.diagrams.humanoid_log import columns_and_metrics, design_metrics
 from zmpwalk.diagrams.humanoid_loop import fell_first
 from zmpwalk.diagrams.humanoid_options import stabilizer_on, standing_time
-from zmpwalk.diagrams.humanoid_plots import balance_figure
-from zmpwalk.diagrams.painter import LazyFigures
-from zmpwalk.diagrams.walk_result import WalkResult
+from zmpwalk.diagrams.results.humanoid_log import columns_and_metrics, design_metrics
+from zmpwalk.diagrams.results.humanoid_plots import balance_figure
+from zmpwalk.diagrams.results.painter import LazyFigures
+from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.systems.control.ankle_zmp_lqr import zmp_step_figures
 from zmpwalk.systems.disturbance.push import push_force_columns, push_metrics
 

@@ -65,13 +65,13 @@ from zmpwalk.diagrams.humanoid_walk import (
     MakeHumanoidWalkDiagram,
     simulate_humanoid_walk,
 )
-from zmpwalk.diagrams.painter import Painter
 from zmpwalk.diagrams.planar_walk import (
     MakePlanarWalkDiagram,
     PlanarWalkOptions,
     planar_walk_simulator,
 )
-from zmpwalk.diagrams.walk_result import write_walk_result
+from zmpwalk.diagrams.results.painter import Painter
+from zmpwalk.diagrams.results.walk_result import write_walk_result
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.planar10 import MakePlanar10Plant
 from zmpwalk.models.robot_file import SIDES
@@ -90,7 +90,7 @@ ENDED = SimulatorStatus.ReturnReason.kReachedTerminationCondition
 PLANAR_SCENARIO = "shibuya-table3-lpm"
 # What `zmpwalk walk` imports before it runs a humanoid walk.
 WALK_IMPORTS = (
-    "import zmpwalk.diagrams.cli, zmpwalk.diagrams.commands, "
+    "import zmpwalk.diagrams.cli.main, zmpwalk.diagrams.cli.commands, "
     "zmpwalk.diagrams.humanoid_walk"
 )
 
@@ -332,7 +332,7 @@ def walk_overhead() -> dict:
 def _overhead_run(scenario, folder: Path) -> dict:
     """One run of each of ``walk_overhead``'s timings, in seconds."""
     out = folder / "walk"
-    command = ["-m", "zmpwalk.diagrams.cli", "walk", SCENARIO, "--out", str(out)]
+    command = ["-m", "zmpwalk.diagrams.cli.main", "walk", SCENARIO, "--out", str(out)]
     wall = _fresh_interpreter(command)
     simulated = json.loads((out / "metrics.json").read_text())["wall_time_s"]
     run = {

@@ -1,10 +1,10 @@
 """The ``zmpwalk`` command line's help: its formatter, and the texts and
-flags the subcommands share (the parser is ``cli.py``)."""
+flags the subcommands share (the parser is ``main.py``)."""
 
 import argparse
 import textwrap
 
-from zmpwalk.diagrams.command_options import com_offset, non_negative, push
+from zmpwalk.diagrams.cli.flags import com_offset, non_negative, push
 from zmpwalk.systems.planning.scenario import builtin_scenarios
 
 HELP_WIDTH = 78  # characters of a wrapped list line

@@ -13,16 +13,16 @@ from functools import partial
 
 import numpy as np
 
-from zmpwalk.diagrams.painter import LazyFigures
 from zmpwalk.diagrams.planar_disturbance import stance_knee_error
-from zmpwalk.diagrams.walk_metrics import (
+from zmpwalk.diagrams.results.painter import LazyFigures
+from zmpwalk.diagrams.results.walk_metrics import (
     accel_jumps,
     feet_distance,
     support_margin_metrics,
     zmp_tracking_metrics,
 )
-from zmpwalk.diagrams.walk_plots import planar_walk_figure
-from zmpwalk.diagrams.walk_result import WalkResult, com_and_velocity
+from zmpwalk.diagrams.results.walk_plots import planar_walk_figure
+from zmpwalk.diagrams.results.walk_result import WalkResult, com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_interval_margin
 from zmpwalk.models.planar10 import JOINT_NAMES, SOLE_CORNERS_F
 from zmpwalk.models.robot_file import SIDES

@@ -22,11 +22,11 @@ import sys
 import time
 from pathlib import Path
 
-from zmpwalk.diagrams.study_file import Study, StudyError, study_yaml
-from zmpwalk.diagrams.study_jobs import RunOutcome, run_task
-from zmpwalk.diagrams.study_margin import Bisection
-from zmpwalk.diagrams.study_points import StudyPoints
-from zmpwalk.diagrams.study_table import (
+from zmpwalk.diagrams.studies.margin import Bisection
+from zmpwalk.diagrams.studies.points import StudyPoints
+from zmpwalk.diagrams.studies.study_file import Study, StudyError, study_yaml
+from zmpwalk.diagrams.studies.study_jobs import RunOutcome, run_task
+from zmpwalk.diagrams.studies.study_table import (
     MARGINS_CSV,
     RUNS,
     finished_row,
@@ -271,8 +271,8 @@ def run_study(
     Raises:
         StudyError: for a bad study, folder, worker count or scheduler.
     """
-    from zmpwalk.diagrams.progress import StudyProgress
-    from zmpwalk.diagrams.study_plots import save_study_plots
+    from zmpwalk.diagrams.results.progress import StudyProgress
+    from zmpwalk.diagrams.studies.study_plots import save_study_plots
 
     points = StudyPoints(study)
     out = Path(os.path.abspath(out))

@@ -8,7 +8,7 @@ which would set the axis scale against the walk's ~0.1 deg.
 
 import numpy as np
 
-from zmpwalk.diagrams.walk_plots import (
+from zmpwalk.diagrams.results.walk_plots import (
     fall_title,
     legend_outside,
     mark_fall,

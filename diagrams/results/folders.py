@@ -20,6 +20,8 @@ import numpy as np
 
 # Every file name a job writes; a folder holding only these is a results
 # folder that a new run of the same name may replace.
+# Where a run writes when it is given no --out: results/ + its folder name.
+RESULTS_ROOT = Path("results")
 RESULT_FILES = frozenset(
     {
         "log.csv",

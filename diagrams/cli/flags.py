@@ -1,5 +1,5 @@
 """What the ``zmpwalk`` command line's flags mean: each job's options, their
-checks, and the results folder a run names (the parser is ``cli.py``, what
+checks, and the results folder a run names (the parser is ``main.py``, what
 each command runs ``commands.py``).
 
 A walk or balance run maps its flags onto the job's options dataclass
@@ -14,16 +14,13 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-from zmpwalk.diagrams.options import load_options
-from zmpwalk.diagrams.results import results_folder_name
+from zmpwalk.diagrams.options import DEFAULT_SCENARIOS, load_options
+from zmpwalk.diagrams.results.folders import RESULTS_ROOT, results_folder_name
 from zmpwalk.systems.planning.scenario import (
     load_scenario,
     require_feet_apart,
     require_sagittal,
 )
-
-RESULTS_ROOT = Path("results")
-DEFAULT_SCENARIOS = {"humanoid": "kaynov-ten-steps", "planar10": "shibuya-table3-lpm"}
 
 # Options of one robot only, with their defaults on the other's command line.
 HUMANOID_ONLY = (

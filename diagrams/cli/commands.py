@@ -1,19 +1,22 @@
-"""What each ``zmpwalk`` subcommand runs and where it writes (the parser and
-help are in ``cli.py``, what the flags mean for each job's options in
-``command_options.py``)."""
+"""What each ``zmpwalk`` subcommand runs and where it writes (the parser is
+in ``main.py``, the help in ``help.py``, what the flags mean for each job's
+options in ``flags.py``)."""
 
 from pathlib import Path
 
-from zmpwalk.diagrams.command_options import (
-    RESULTS_ROOT,
+from zmpwalk.diagrams.cli.flags import (
     balance_options,
     default_folder,
     reject_options_of_the_other_robot,
     walk_options,
     walk_scenario,
 )
-from zmpwalk.diagrams.painter import Painter
-from zmpwalk.diagrams.results import check_replaceable, significant
+from zmpwalk.diagrams.results.folders import (
+    RESULTS_ROOT,
+    check_replaceable,
+    significant,
+)
+from zmpwalk.diagrams.results.painter import Painter
 from zmpwalk.systems.planning.scenario import load_scenario
 
 EXIT_BAD_INPUT = 2
@@ -29,7 +32,7 @@ def _out_dir(args) -> Path:
 
 
 def pattern(args) -> int:
-    from zmpwalk.diagrams.pattern_job import run_pattern
+    from zmpwalk.diagrams.jobs.pattern_job import run_pattern
 
     scenario = load_scenario(args.scenario)
     out = _out_dir(args)
@@ -44,7 +47,7 @@ def pattern(args) -> int:
 
 
 def compare(args) -> int:
-    from zmpwalk.diagrams.pattern_job import format_table, run_compare
+    from zmpwalk.diagrams.jobs.pattern_job import format_table, run_compare
 
     scenario = load_scenario(args.scenario)
     out = _out_dir(args)
@@ -75,8 +78,8 @@ BALANCE_SUMMARY = (
 
 
 def _finish_walk(result, out: Path, meshcat, painter, keys=WALK_SUMMARY) -> int:
-    from zmpwalk.diagrams.replay import serve_until_enter
-    from zmpwalk.diagrams.walk_result import write_walk_result
+    from zmpwalk.diagrams.results.replay import serve_until_enter
+    from zmpwalk.diagrams.results.walk_result import write_walk_result
 
     write_walk_result(out, result, painter)
     m = result.metrics
@@ -107,7 +110,7 @@ def _finish_walk(result, out: Path, meshcat, painter, keys=WALK_SUMMARY) -> int:
 def _live_meshcat(args):
     if not args.meshcat:
         return None
-    from zmpwalk.diagrams.replay import start_live_meshcat
+    from zmpwalk.diagrams.results.replay import start_live_meshcat
 
     return start_live_meshcat()
 
@@ -142,7 +145,7 @@ def balance(args) -> int:
 
 
 def bench(args) -> int:
-    from zmpwalk.diagrams.bench import run_bench
+    from zmpwalk.benchmarks.bench import run_bench
 
     out = _out_dir(args)
     print(run_bench(out, quick=args.quick))
@@ -160,8 +163,8 @@ def robots(args) -> int:
 
 
 def robot(args) -> int:
-    from zmpwalk.diagrams.results import save_figure, staged_folder, write_text
-    from zmpwalk.diagrams.robot_report import design_report
+    from zmpwalk.diagrams.jobs.robot_report import design_report
+    from zmpwalk.diagrams.results.folders import save_figure, staged_folder, write_text
 
     out = _out_dir(args)
     text, figure = design_report(args.robot)
@@ -174,8 +177,8 @@ def robot(args) -> int:
 
 
 def study(args) -> int:
-    from zmpwalk.diagrams.study_file import load_study
-    from zmpwalk.diagrams.study_run import run_study
+    from zmpwalk.diagrams.studies.study_file import load_study
+    from zmpwalk.diagrams.studies.study_run import run_study
 
     study = load_study(args.study)
     out = Path(args.out) if args.out else RESULTS_ROOT / f"study-{study.name}"

@@ -31,13 +31,13 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from zmpwalk.diagrams.progress import run_steps
-from zmpwalk.diagrams.results import (
+from zmpwalk.diagrams.results.folders import (
     significant,
     staged_folder,
     write_json,
     write_text,
 )
+from zmpwalk.diagrams.results.progress import run_steps
 from zmpwalk.systems.pattern.convolution import (
     ConvolutionGenerator,
     convolution_offline,
@@ -192,7 +192,7 @@ def run_bench(out: Path, quick: bool = False, quiet: bool = False) -> str:
     """Runs the benchmarks, one progress line each unless ``quiet``; writes
     bench.json and bench.md into the folder ``out`` (replacing it whole) and
     returns the tables (markdown, four significant digits)."""
-    from zmpwalk.diagrams import bench_walks
+    from zmpwalk.benchmarks import bench_walks
 
     sizes = (
         [10_000, 100_000, 1_000_000]

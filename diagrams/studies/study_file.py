@@ -23,10 +23,10 @@ from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscr
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.diagrams.study_jobs import JOBS, options_class, study_defaults
+from zmpwalk.diagrams.studies.study_jobs import JOBS, options_class, study_defaults
 from zmpwalk.systems.planning.scenario import resolve_builtin_path
 
-STUDY_DIR = Path(__file__).resolve().parent / "studies"
+STUDY_DIR = Path(__file__).resolve().parent  # the built-in study files
 Scalar = float | int | bool | str
 # Drake's distributions (pydrake.common.schema), by their YAML tags; a bare
 # number is a constant.

@@ -10,12 +10,12 @@ import numpy as np
 from pydrake.math import RollPitchYaw
 
 from zmpwalk.diagrams.humanoid_loop import true_zmp
-from zmpwalk.diagrams.walk_metrics import (
+from zmpwalk.diagrams.results.walk_metrics import (
     feet_distance,
     support_margin_metrics,
     zmp_tracking_metrics,
 )
-from zmpwalk.diagrams.walk_result import com_and_velocity
+from zmpwalk.diagrams.results.walk_result import com_and_velocity
 from zmpwalk.models.contact import LOADED_FOOT_FORCE, support_margins
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES

@@ -21,7 +21,7 @@ import sys
 from collections.abc import Mapping
 from multiprocessing.connection import Connection
 
-from zmpwalk.diagrams.results import save_figure
+from zmpwalk.diagrams.results.folders import save_figure
 
 
 class LazyFigures(Mapping):
@@ -154,7 +154,7 @@ def _warm_up() -> None:
     caches are then ready for the job's figure."""
     import io
 
-    from zmpwalk.diagrams import humanoid_plots, walk_plots  # noqa: F401
+    from zmpwalk.diagrams.results import humanoid_plots, walk_plots  # noqa: F401
 
     figure, axes = walk_plots.stacked_axes(4, 3, 2)
     for ax in axes:

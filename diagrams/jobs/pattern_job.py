@@ -5,7 +5,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from zmpwalk.diagrams.results import (
+from zmpwalk.diagrams.results.folders import (
     save_figure,
     significant,
     staged_folder,

@@ -11,7 +11,7 @@
 
 import numpy as np
 
-from zmpwalk.diagrams.results import save_figure
+from zmpwalk.diagrams.results.folders import save_figure
 
 MARGIN_COLUMNS = ("parameter", "margin", "bounded", "low", "high", "runs")
 

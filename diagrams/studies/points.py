@@ -21,10 +21,9 @@ from pydrake.common import RandomGenerator
 from pydrake.common.schema import Sample
 from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
 
-from zmpwalk.diagrams.command_options import DEFAULT_SCENARIOS
-from zmpwalk.diagrams.options import options_text
-from zmpwalk.diagrams.study_file import Range, Study, StudyError
-from zmpwalk.diagrams.study_jobs import RunSpec, options_class
+from zmpwalk.diagrams.options import DEFAULT_SCENARIOS, options_text
+from zmpwalk.diagrams.studies.study_file import Range, Study, StudyError
+from zmpwalk.diagrams.studies.study_jobs import RunSpec, options_class
 from zmpwalk.systems.planning.scenario import (
     Scenario,
     ScenarioError,

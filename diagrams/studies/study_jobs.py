@@ -135,7 +135,7 @@ def _simulate(spec: RunSpec):
 
 def _files(spec: RunSpec, result) -> dict:
     from zmpwalk.diagrams.options import OPTIONS_FILE, options_text
-    from zmpwalk.diagrams.results import csv_text, save_figure
+    from zmpwalk.diagrams.results.folders import csv_text, save_figure
 
     files = {"metrics.json": json.dumps(result.metrics, indent=2) + "\n"}
     if result.options is not None:

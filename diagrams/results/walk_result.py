@@ -3,7 +3,7 @@
 Every walk job returns a ``WalkResult``; ``write_walk_result`` writes
 ``log.csv``, the figures, ``replay.html``, ``options.yaml`` and
 ``metrics.json`` into a staged folder that replaces the results folder whole
-(see ``results.py``).
+(see ``folders.py``).
 """
 
 import dataclasses
@@ -13,14 +13,14 @@ import numpy as np
 from pydrake.systems.analysis import Simulator, SimulatorStatus
 
 from zmpwalk.diagrams.options import OPTIONS_FILE, options_text
-from zmpwalk.diagrams.painter import Painter, save_figures
-from zmpwalk.diagrams.progress import ProgressLine
-from zmpwalk.diagrams.results import (
+from zmpwalk.diagrams.results.folders import (
     staged_folder,
     write_csv,
     write_json,
     write_text,
 )
+from zmpwalk.diagrams.results.painter import Painter, save_figures
+from zmpwalk.diagrams.results.progress import ProgressLine
 
 
 @dataclasses.dataclass

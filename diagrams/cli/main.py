@@ -15,8 +15,14 @@ import sys
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import zmpwalk
-from zmpwalk.diagrams import commands
-from zmpwalk.diagrams.cli_help import (
+from zmpwalk.diagrams.cli import commands
+from zmpwalk.diagrams.cli.commands import EXIT_BAD_INPUT
+from zmpwalk.diagrams.cli.flags import (
+    DEFAULT_SCENARIOS,
+    BadInput,
+    positive,
+)
+from zmpwalk.diagrams.cli.help import (
     EXIT_STATUS,
     MESHCAT_HELP,
     OPTIONS_HELP,
@@ -31,14 +37,8 @@ from zmpwalk.diagrams.cli_help import (
     method_list,
     scenarios_text,
 )
-from zmpwalk.diagrams.command_options import (
-    DEFAULT_SCENARIOS,
-    BadInput,
-    positive,
-)
-from zmpwalk.diagrams.commands import EXIT_BAD_INPUT
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.diagrams.results import ResultsFolderError
+from zmpwalk.diagrams.results.folders import ResultsFolderError
 from zmpwalk.models.robot_file import RobotFileError
 from zmpwalk.systems.planning.scenario import ScenarioError
 
@@ -301,7 +301,7 @@ def _add_robot_commands(subcommands):
 
 
 def _add_study_command(subcommands):
-    from zmpwalk.diagrams.study_file import builtin_studies
+    from zmpwalk.diagrams.studies.study_file import builtin_studies
 
     study = subcommands.add_parser(
         "study",

@@ -19,8 +19,8 @@ import json
 import os
 from pathlib import Path
 
-from zmpwalk.diagrams.results import staged_folder, write_json, write_text
-from zmpwalk.diagrams.study_jobs import RunOutcome, RunSpec, survived
+from zmpwalk.diagrams.results.folders import staged_folder, write_json, write_text
+from zmpwalk.diagrams.studies.study_jobs import RunOutcome, RunSpec, survived
 
 RUNS = "runs"
 RUN_FILE = "run.json"
