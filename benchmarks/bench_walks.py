@@ -56,6 +56,8 @@ from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.diagrams.humanoid_loop import (
+    AddHumanoidFootWrenchZmp,
+    AddHumanoidImu,
     AddHumanoidPlant,
     humanoid_simulator,
     run_humanoid,
@@ -76,12 +78,10 @@ from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.planar10 import MakePlanar10Plant
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.planning.scenario import load_scenario
-from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
 from zmpwalk.systems.sensors.fall_detector import (
     AddFallDetector,
     QuaternionBaseTrunkPose,
 )
-from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 SCENARIO = "kaynov-ten-steps"
 REPEATS = 3
@@ -233,21 +233,16 @@ def planar_walk_against_plant(
     return _against(rounds, "replay", options.plant.time_step, distance)
 
 
-def _sensor_groups(options, duration):
-    """name -> adds that sensor group of the walk's ``options`` (as run),
-    running for ``duration`` s, to (builder, HumanoidPlant)."""
+def _sensor_groups(loop, duration):
+    """name -> adds that sensor group of the walk's HumanoidLoop ``loop``
+    (its options as run at its timing), running for ``duration`` s, to
+    (builder, HumanoidPlant)."""
+    options, timing = loop.options, loop.timing
     return {
-        "ft_zmp": lambda b, parts: AddFootWrenchZmp(
-            b, parts.plant, parts.robot, options.ft_sensor, duration=duration
+        "ft_zmp": lambda b, parts: AddHumanoidFootWrenchZmp(
+            b, parts, options, timing, duration
         ),
-        "imu": lambda b, parts: AddImuAttitudeEstimator(
-            b,
-            parts.plant,
-            parts.robot.imu_frame,
-            options.imu_noise,
-            options.attitude_estimator,
-            duration=duration,
-        ),
+        "imu": lambda b, parts: AddHumanoidImu(b, parts, options, timing, duration),
         "fall_detector": lambda b, parts: AddFallDetector(
             b,
             parts.plant,
@@ -277,7 +272,7 @@ def humanoid_walk_timings(
     options = dataclasses.replace(options or HumanoidWalkOptions(), record=False)
     h = MakeHumanoidWalkDiagram(load_scenario(SCENARIO), options)
     trajectory = humanoid_references(h)
-    variants = {"plant_alone": None, **_sensor_groups(h.options, h.duration)}
+    variants = {"plant_alone": None, **_sensor_groups(h.loop, h.duration)}
     rounds = []
     for _ in range(repeats):
         replays = {

@@ -38,9 +38,10 @@ Parts, in the order they run (--only and --skip take their names):
 The walks take about 10 minutes on two cores, the studies 25 to 35 more.
 ``--quick`` runs only the compare, the humanoid's default walk, its pushed
 walk and planar10's default walk: their figures and the compare table.
-The runs' folders go to results/results-page/ (``--results``); a study's
-folder is emptied first unless ``--reuse`` (then the study runs only what is
-missing there, as ``zmpwalk study`` does).
+The runs' folders go to results/results-page/ (``--results``). Every
+command runs again, and a study's folder is emptied first, unless
+``--reuse``: then the runs an earlier call left there are kept, and a study
+runs only what is missing in its folder, as ``zmpwalk study`` does.
 """
 
 import argparse
@@ -148,7 +149,10 @@ JVRC1_STATIC = [
     name
     for name in STATIC_TESTS
     if name
-    not in ("hip 3 deg 0.5 Hz, stabilizer, no noise", "ZMP step 3 cm, stabilizer, no noise")
+    not in (
+        "hip 3 deg 0.5 Hz, stabilizer, no noise",
+        "ZMP step 3 cm, stabilizer, no noise",
+    )
 ]
 
 PLANAR_SCENARIOS = {
@@ -212,14 +216,23 @@ def all_runs() -> dict:
         runs.append(Run(name, "push", ["walk", "--push", PUSH, *flags]))
     for label, (flags, options) in STATIC_TESTS.items():
         runs.append(
-            Run(f"balance-humanoid-{_slug(label)}", "static", ["balance", *flags], options)
+            Run(
+                f"balance-humanoid-{_slug(label)}",
+                "static",
+                ["balance", *flags],
+                options,
+            )
         )
     runs.append(Run("robot-humanoid", "jvrc1", ["robot", "humanoid"]))
     runs.append(Run("robot-jvrc1", "jvrc1", ["robot", "jvrc1"]))
     for label in JVRC1_WALKS:
         flags = WALK_VARIANTS[label]
         runs.append(
-            Run(f"walk-jvrc1-{_slug(label)}", "jvrc1", ["walk", "--robot", "jvrc1", *flags])
+            Run(
+                f"walk-jvrc1-{_slug(label)}",
+                "jvrc1",
+                ["walk", "--robot", "jvrc1", *flags],
+            )
         )
     for label in JVRC1_STATIC:
         flags, options = STATIC_TESTS[label]
@@ -350,6 +363,12 @@ class Runner:
 
     def run_all(self, runs: list):
         """Runs ``runs``, ``jobs`` at a time, printing each as it ends."""
+        if self.reuse:
+            kept = [run for run in runs if (self.root / run.name).is_dir()]
+            for run in kept:
+                print(f"reused {self.root / run.name}", flush=True)
+                self.done[run.name] = self.root / run.name
+            runs = [run for run in runs if run not in kept]
         if not runs:
             return
         print(f"{len(runs)} commands, {self.jobs} at a time", flush=True)
@@ -384,8 +403,16 @@ class Runner:
             path.write_text(spec)
             spec = str(path)
         workers = study.workers or self.jobs
-        argv = [*self.zmpwalk, "study", spec, "--workers", str(workers), "--out", str(out)]
-        label = f"zmpwalk study {study.study if '\n' not in study.study else spec}"
+        argv = [
+            *self.zmpwalk,
+            "study",
+            spec,
+            "--workers",
+            str(workers),
+            "--out",
+            str(out),
+        ]
+        label = f"zmpwalk study {spec}"
         print(f"{label} --workers {workers}: started", flush=True)
         start = time.perf_counter()
         with open(self.logs / f"{study.name}.txt", "w") as log:
@@ -399,7 +426,10 @@ class Runner:
                 except subprocess.TimeoutExpired:
                     rows = len(read_csv(out / "table.csv")) if out.is_dir() else 0
                     elapsed = time.perf_counter() - start
-                    print(f"    {study.name}: {rows} runs done, {elapsed:.0f} s", flush=True)
+                    print(
+                        f"    {study.name}: {rows} runs done, {elapsed:.0f} s",
+                        flush=True,
+                    )
         wall = time.perf_counter() - start
         self.wall[study.name] = wall
         if status == 0 and (out / "table.csv").is_file():
@@ -456,6 +486,16 @@ def _g(value, digits=3):
     return "-" if value is None else f"{value:.{digits}g}"
 
 
+def _e(value, digits=2):
+    """``value`` to ``digits`` significant digits, exponents without padding
+    (6.1e-6, not 6.1e-06)."""
+    if value is None:
+        return "-"
+    return re.sub(
+        r"e([+-])0*(\d)", lambda m: f"e{m[1].lstrip('+')}{m[2]}", f"{value:.{digits}g}"
+    )
+
+
 def _yes(value):
     return "yes" if value else "no"
 
@@ -473,9 +513,15 @@ def _table(header, rows) -> str:
 # Kim's Fig. 4 and Table I: what each method is, and the paper's mean error.
 METHODS = {
     "convolution-offline": ("Kim's offline form (eqs. 31-34, corrected)", "0.018 mm"),
-    "convolution-online": ("Kim's online form, N = 320 (eq. 30, corrected)", "1.351 mm"),
+    "convolution-online": (
+        "Kim's online form, N = 320 (eq. 30, corrected)",
+        "1.351 mm",
+    ),
     "convolution-exact": ("exact kernel of the sampled ZMP equation", ""),
-    "convolution-online-tail": ("online, N = 320, with the truncated tail put back", ""),
+    "convolution-online-tail": (
+        "online, N = 320, with the truncated tail put back",
+        "",
+    ),
     "preview": (
         "Kajita's preview control, Kim's settings (Qe = 1, Qx = 0, R = 1e-6, "
         "G_i dropped)",
@@ -516,9 +562,9 @@ def block_planar10_walks(r: Results) -> str:
                 m["steps_completed"],
                 f"{m['distance_traveled_m']:.3f} m",
                 f"{m['zmp_inside_support_fraction']:.3f}",
-                f"{_g(m['max_com_accel_jump_at_switch_planned'], 2)} / "
-                f"{_g(m['max_com_accel_jump_at_switch_simulated'], 2)} m/s²",
-                f"{_g(m['final_com_speed_mps'], 2)} m/s",
+                f"{_e(m['max_com_accel_jump_at_switch_planned'], 3)} / "
+                f"{_e(m['max_com_accel_jump_at_switch_simulated'])} m/s²",
+                f"{_e(m['final_com_speed_mps'])} m/s",
             ]
         )
     header = [
@@ -589,8 +635,8 @@ def block_planar10_knee(r: Results) -> str:
             servo,
             _yes(fell[servo]),
             f"{value * 1e3:.4f}",
-            f"{value / shift['pd-no-dob']:.4g}",
-            f"{value / shift['pd']:.4g}",
+            f"{value / shift['pd-no-dob']:.2g}",
+            f"{value / shift['pd']:.2g}",
         ]
         for servo, value in shift.items()
     ]
@@ -784,11 +830,11 @@ def _margin_row(r: Results, label, study):
     rows = {row["stabilizer"]: row for row in r.table(study, "margins.csv")}
     on, off = rows["True"], rows["False"]
     ratio = "-"
-    bounded = on["bounded"] == "True" and off["bounded"] == "True"
-    if on.get("margin") and off.get("margin"):
-        prefix = "" if bounded else ">= " if on["bounded"] != "True" else "<= "
-        if bounded or off["bounded"] == "True":
-            ratio = f"{prefix}{float(on['margin']) / float(off['margin']):.2g}"
+    # A ratio needs the margin without the stabilizer bounded; with it
+    # unbounded, the ratio is a lower bound.
+    if on.get("margin") and off.get("margin") and off["bounded"] == "True":
+        prefix = "" if on["bounded"] == "True" else ">= "
+        ratio = f"{prefix}{float(on['margin']) / float(off['margin']):.2g}"
     runs = int(float(on["runs"])) + int(float(off["runs"]))
     return [label, _margin(on), _margin(off), ratio, runs]
 
@@ -817,19 +863,25 @@ def block_push_recovery(r: Results) -> str:
     # The push's duration, from a run that pushed: impulse / force.
     pushed = [row for row in table if float(row["pushes[0].fx"]) > 0.0]
     duration = float(pushed[0]["push_impulse_Ns"]) / float(pushed[0]["pushes[0].fx"])
-    phase = {row["pushes[0].time"]: float(row["push_gait_phase"]) for row in pushed}
+
+    def at(row):  # the push time, as a key
+        return round(float(row["pushes[0].time"]), 6)
+
+    phase = {at(row): float(row["push_gait_phase"]) for row in pushed}
     margins = r.table("study-push-recovery", "margins.csv")
-    times = sorted({row["pushes[0].time"] for row in margins}, key=float)
-    by = {(row["stabilizer"], row["pushes[0].time"]): row for row in margins}
+    times = sorted({at(row) for row in margins})
+    by = {(row["stabilizer"], at(row)): row for row in margins}
     header = ["push at (s)", "gait phase", "with the stabilizer (N s)", "without (N s)"]
     rows = []
     for t in times:
-        cells = [f"{float(t):.2f}", f"{phase.get(t, float('nan')):.3f}"]
+        cells = [f"{t:.2f}", f"{phase.get(t, float('nan')):.3f}"]
         for stabilizer in ("True", "False"):
             row = by[(stabilizer, t)]
             low = _margin(row, duration)
             high = row.get("high")
-            cells.append(low + (f" (falls at {float(high) * duration:.3g})" if high else ""))
+            cells.append(
+                low + (f" (falls at {float(high) * duration:.3g})" if high else "")
+            )
         rows.append(cells)
     return _table(header, rows)
 
@@ -867,7 +919,9 @@ def block_monte_carlo(r: Results) -> str:
                 f"{max(values):.3g}",
             ]
         )
-    summary = f"{len(table)} runs, {fell} fell" + (f", {errors} errors" if errors else "")
+    summary = f"{len(table)} runs, {fell} fell" + (
+        f", {errors} errors" if errors else ""
+    )
     return summary + ".\n\n" + _table(header, rows)
 
 
@@ -882,15 +936,28 @@ def block_scaling(r: Results) -> str:
 
     def same(rows):
         return sorted(
-            tuple((k, v) for k, v in row.items() if k not in RUN_COLUMNS) for row in rows
+            tuple((k, v) for k, v in row.items() if k not in RUN_COLUMNS)
+            for row in rows
         )
 
     agree = same(tables[1]) == same(tables[2])
     rows = [
-        [w, f"{wall[w]:.1f}", f"{busy[w]:.1f}", f"{wall[w] / wall[1]:.2f}", len(tables[w])]
+        [
+            w,
+            f"{wall[w]:.1f}",
+            f"{busy[w]:.1f}",
+            f"{wall[w] / wall[1]:.2f}",
+            len(tables[w]),
+        ]
         for w in (1, 2)
     ]
-    header = ["workers", "wall time (s)", "sum of run times (s)", "ratio to 1 worker", "runs"]
+    header = [
+        "workers",
+        "wall time (s)",
+        "sum of run times (s)",
+        "ratio to 1 worker",
+        "runs",
+    ]
     verdict = "agree" if agree else "DIFFER"
     return (
         _table(header, rows)
@@ -903,7 +970,10 @@ BLOCKS = {
     "compare": (block_compare, None),
     "figure-compare": (None, ("compare", "compare.png", "compare.png")),
     "planar10-walks": (block_planar10_walks, None),
-    "figure-planar10-walk": (None, ("planar10-lpm-pd-dob", "walk.png", "planar10-walk.png")),
+    "figure-planar10-walk": (
+        None,
+        ("planar10-lpm-pd-dob", "walk.png", "planar10-walk.png"),
+    ),
     "planar10-servos": (block_planar10_servos, None),
     "planar10-knee": (block_planar10_knee, None),
     "humanoid-walks": (block_humanoid_walks, None),
@@ -913,14 +983,25 @@ BLOCKS = {
     "humanoid-static": (block_humanoid_static, None),
     "figure-balance-hip": (
         None,
-        ("balance-humanoid-hip-3-deg-0-5-hz-stabilizer", "balance.png", "humanoid-balance-hip.png"),
+        (
+            "balance-humanoid-hip-3-deg-0-5-hz-stabilizer",
+            "balance.png",
+            "humanoid-balance-hip.png",
+        ),
     ),
     "jvrc1-figures": (block_jvrc1_figures, None),
     "figure-jvrc1-robot": (None, ("robot-jvrc1", "robot.png", "jvrc1-robot.png")),
     "jvrc1-walks": (block_jvrc1_walks, None),
-    "figure-jvrc1-walk": (None, ("walk-jvrc1-stabilizer-default", "walk.png", "jvrc1-walk.png")),
+    "figure-jvrc1-walk": (
+        None,
+        ("walk-jvrc1-stabilizer-default", "walk.png", "jvrc1-walk.png"),
+    ),
     "jvrc1-static": (block_jvrc1_static, None),
     "humanoid-margins": (block_humanoid_margins, None),
+    "figure-com-offset-margins": (
+        None,
+        ("study-com-offset-margin", "margins.png", "humanoid-com-offset-margins.png"),
+    ),
     "jvrc1-margins": (block_jvrc1_margins, None),
     "push-recovery": (block_push_recovery, None),
     "figure-push-recovery": (
@@ -930,7 +1011,11 @@ BLOCKS = {
     "monte-carlo": (block_monte_carlo, None),
     "figure-monte-carlo": (
         None,
-        ("study-noise-monte-carlo", "distributions.png", "monte-carlo-distributions.png"),
+        (
+            "study-noise-monte-carlo",
+            "distributions.png",
+            "monte-carlo-distributions.png",
+        ),
     ),
     "scaling": (block_scaling, None),
 }
@@ -997,8 +1082,9 @@ def update_page(page: Path, r: Results, source: str, written: set) -> list:
                 )
         except (Missing, KeyError, FileNotFoundError):
             continue
-        text, count = _block_re(name).subn(lambda _: f"{_marker(name)}\n{body}"
-                                           f"{_marker(name, end=True)}", text)
+        new = f"{_marker(name)}\n{body}{_marker(name, end=True)}"
+        # A function, so that the body's backslashes are not read as escapes.
+        text, count = _block_re(name).subn(lambda _, new=new: new, text)
         if count != 1:
             raise SystemExit(f"error: {page}: {count} blocks named '{name}'")
         rewritten.append(name)
@@ -1020,11 +1106,24 @@ def _source_label(zmpwalk) -> str:
     if not commit:
         return version
     changed = subprocess.run(
-        [*git, "status", "--porcelain", "--untracked-files=no", "--", ".",
-         ":!docs", ":!README.md", ":!CHANGELOG.md"],
-        capture_output=True, text=True, env=env,
+        [
+            *git,
+            "status",
+            "--porcelain",
+            "--untracked-files=no",
+            "--",
+            ".",
+            ":!docs",
+            ":!README.md",
+            ":!CHANGELOG.md",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
     ).stdout.strip()
-    return f"{version} at commit {commit}" + (" with uncommitted changes" if changed else "")
+    return f"{version} at commit {commit}" + (
+        " with uncommitted changes" if changed else ""
+    )
 
 
 def main(argv=None):
@@ -1036,15 +1135,28 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="a couple of walks only")
     parser.add_argument("--only", help="comma-separated parts to run")
     parser.add_argument("--skip", help="comma-separated parts not to run")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2,
-                        help="commands at a time, and a study's workers")
-    parser.add_argument("--results", type=Path, default=REPO / "results" / "results-page",
-                        help="the runs' folders")
-    parser.add_argument("--reuse", action="store_true",
-                        help="studies keep their finished runs")
+    parser.add_argument(
+        "--jobs",
+        type=int,
+        default=os.cpu_count() or 2,
+        help="commands at a time, and a study's workers",
+    )
+    parser.add_argument(
+        "--results",
+        type=Path,
+        default=REPO / "results" / "results-page",
+        help="the runs' folders",
+    )
+    parser.add_argument(
+        "--reuse",
+        action="store_true",
+        help="keep the runs an earlier call left in --results, and the studies' "
+        "finished runs",
+    )
     parser.add_argument("--zmpwalk", default="zmpwalk", help="the command to run")
-    parser.add_argument("--source", help="what ran, for the page (default: the "
-                        "version and git commit)")
+    parser.add_argument(
+        "--source", help="what ran, for the page (default: the version and git commit)"
+    )
     parser.add_argument("--page", type=Path, default=PAGE)
     args = parser.parse_args(argv)
 
@@ -1052,7 +1164,9 @@ def main(argv=None):
         chosen = [p.strip() for p in (text or "").split(",") if p.strip()]
         unknown = [p for p in chosen if p not in PARTS]
         if unknown:
-            parser.error(f"unknown part(s) {', '.join(unknown)}; parts: {', '.join(PARTS)}")
+            parser.error(
+                f"unknown part(s) {', '.join(unknown)}; parts: {', '.join(PARTS)}"
+            )
         return chosen
 
     parts = names(args.only) or list(PARTS)

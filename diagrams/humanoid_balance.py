@@ -39,15 +39,14 @@ from zmpwalk.diagrams.humanoid_loop import (
 )
 from zmpwalk.diagrams.humanoid_options import (
     HumanoidLoopOptions,
-    options_as_run,
     standing_time,
 )
-from zmpwalk.diagrams.options import OptionsError
+from zmpwalk.diagrams.options import check_options
 from zmpwalk.diagrams.results.replay import replay_recorder
 from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES, load_robot_file
-from zmpwalk.systems.control.stabilizer import StabilizerParams
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.disturbance.push import AddPushes
 
 CONTROL_PERIOD = 0.005  # s, the stabilizer's and the log's period
@@ -55,13 +54,6 @@ CONTROL_PERIOD = 0.005  # s, the stabilizer's and the log's period
 # the CoM height is the robot's (its robot file's walking posture).
 FOOT_SEPARATION = 0.19
 EXCITED_JOINT = {"ankle": "ankle_pitch", "hip": "hip_pitch", "zmp-step": None}
-# rad/s, the hip attitude loop while standing. In double support the legs and
-# the pelvis are a stiff base and the hips can hold the trunk fast: the
-# attitude test's lag A 2 pi f / omega_a is 0.012 deg for 5 deg at 0.1 Hz
-# (the rate law's gain per period, 1.6, stays below 2). Walking needs the
-# walk's 20 rad/s: in single support a faster loop turns the hips against
-# the compliant ankle and rocks the leg (``StabilizerParams``).
-STANDING_ATTITUDE_BANDWIDTH = 320.0
 # The standing ZMP loop is designed on both ankle bushings in parallel (the
 # stiffness the ``full`` shares meet), and follows a reference change faster
 # than the walk's, whose reference is the plan (1/rad^2, against the ZMP
@@ -94,6 +86,10 @@ class BalanceOptions(HumanoidLoopOptions):
             the hip test and the ZMP step).
         attitude_control: bool, or None for the loop the test exercises (on
             for the ankle test).
+        stabilizer_params: by default the standing design: the robot's own
+            standing attitude bandwidth (None:
+            ``stabilizer_params.resolved_stabilizer_params``), the ZMP loop
+            on both bushings with STANDING_REFERENCE_LEAN_WEIGHT.
     """
 
     com_offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
@@ -109,11 +105,30 @@ class BalanceOptions(HumanoidLoopOptions):
     ramp_time: float = 2.5
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=lambda: StabilizerParams(
-            attitude_bandwidth=STANDING_ATTITUDE_BANDWIDTH,
+            attitude_bandwidth=None,
             reference_lean_weight=STANDING_REFERENCE_LEAN_WEIGHT,
             support_bushings=2,
         )
     )
+
+    def check(self, fail):
+        """Refuses what the test can't run (``options.check_options``): an
+        unknown excitation, a frequency that is not positive, or a ZMP step
+        that is not forward within the sole (a reference the ZMP cannot
+        reach)."""
+        super().check(fail)
+        if self.excite not in EXCITED_JOINT:
+            names = "', '".join(EXCITED_JOINT)
+            fail("excite", f"must be '{names}', got '{self.excite}'")
+        if not self.frequency_hz > 0.0:
+            fail("frequency_hz", f"must be positive, got {self.frequency_hz}")
+        toe = load_robot_file(self.robot).feet.toe
+        if self.excite == "zmp-step" and not 0.0 < self.amplitude_m < toe:
+            fail(
+                "amplitude_m",
+                f"must be between 0 and the sole's toe, {toe:g} m, "
+                f"got {self.amplitude_m:g}",
+            )
 
 
 def resolved_balance_options(options: BalanceOptions) -> BalanceOptions:
@@ -121,21 +136,9 @@ def resolved_balance_options(options: BalanceOptions) -> BalanceOptions:
     are None.
 
     Raises:
-        OptionsError: for an unknown excitation, a frequency that is not
-            positive, or a ZMP step that is not forward within the sole (a
-            reference the ZMP cannot reach).
+        OptionsError: for options the test refuses (``BalanceOptions.check``).
     """
-    if options.excite not in EXCITED_JOINT:
-        names = "', '".join(EXCITED_JOINT)
-        raise OptionsError(f"excite must be '{names}', got '{options.excite}'")
-    if not options.frequency_hz > 0.0:
-        raise OptionsError(f"frequency_hz must be positive, got {options.frequency_hz}")
-    toe = load_robot_file(options.robot).feet.toe
-    if options.excite == "zmp-step" and not 0.0 < options.amplitude_m < toe:
-        raise OptionsError(
-            f"amplitude_m must be between 0 and the sole's toe, {toe:g} m, "
-            f"got {options.amplitude_m:g}"
-        )
+    check_options(options, "options")
     zmp, attitude = options.zmp_control, options.attitude_control
     return dataclasses.replace(
         options,
@@ -218,20 +221,7 @@ def MakeHumanoidBalanceDiagram(
     """
     period = CONTROL_PERIOD
     options = resolved_balance_options(options or BalanceOptions())
-    options = options_as_run(options, period)
     robot = load_robot_file(options.robot)
-    stabilizer = options.stabilizer_params
-    if (
-        robot.standing_attitude_bandwidth > 0.0
-        and stabilizer.attitude_bandwidth == STANDING_ATTITUDE_BANDWIDTH
-    ):
-        # The robot's own standing bandwidth, unless the options changed it.
-        options = dataclasses.replace(
-            options,
-            stabilizer_params=dataclasses.replace(
-                stabilizer, attitude_bandwidth=robot.standing_attitude_bandwidth
-            ),
-        )
     figures = DeriveRobotFigures(robot, foot_separation=FOOT_SEPARATION)
     trajectory, angle, angle_t = balance_excitation(options, period, figures.leg_signs)
     start = excitation_start(options)
@@ -270,6 +260,7 @@ def MakeHumanoidBalanceDiagram(
         pattern.get_output_port(),
         shares.get_output_port(),
         zmp_planned_port=planned.get_output_port(),
+        period=period,
         duration=end + options.settle_time,
     )
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, {})

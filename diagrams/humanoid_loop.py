@@ -10,7 +10,10 @@ its corrections to the joint references of the job's pattern
 ends a run when the pelvis drops or the trunk tips over.
 
 The options are ``humanoid_options.HumanoidLoopOptions``; a run stands for
-``standing_time`` first (the start-up sway, then the IMU's alignment).
+``standing_time`` first (the start-up sway, then the IMU's alignment). What
+a run derives from them at its control period (``run_timing``), the
+sensors as run (``sensor_params_as_run``) and the loops that run
+(``stabilizer_on``) are handed to the systems here.
 """
 
 import dataclasses
@@ -21,7 +24,13 @@ from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.primitives import Adder
 
-from zmpwalk.diagrams.humanoid_options import HumanoidLoopOptions
+from zmpwalk.diagrams.humanoid_options import (
+    HumanoidLoopOptions,
+    RunTiming,
+    run_timing,
+    sensor_params_as_run,
+    stabilizer_on,
+)
 from zmpwalk.diagrams.results.signal_log import FindLogs, LogSignals
 from zmpwalk.diagrams.results.walk_result import simulate_recorded
 from zmpwalk.models.humanoid import MakeHumanoidPlant
@@ -31,6 +40,7 @@ from zmpwalk.systems.control.stabilizer import (
     DecoupledStabilizer,
     DesignDecoupledStabilizer,
 )
+from zmpwalk.systems.control.stabilizer_params import resolved_stabilizer_params
 from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
 from zmpwalk.systems.sensors.contact_zmp import (
     BasePositionAtStepStart,
@@ -66,13 +76,14 @@ class HumanoidLoop:
 
     Args:
         parts: the HumanoidPlant.
-        options: the options as run (``options_as_run``).
+        options: the job's options.
         zmp: the F/T sensors' ZmpFromFootWrenches (measured ZMP).
         imu: the chest IMU's ImuAttitude (estimated trunk roll and pitch).
         fall_detector: the FallDetector.
         stabilizer: the DecoupledStabilizer, or None when it is off.
         design: its StabilizerDesign, or None.
         desired_state: the output port the motors' desired state comes from.
+        timing: the RunTiming the sensors and the stabilizer run at.
     """
 
     parts: object
@@ -83,6 +94,47 @@ class HumanoidLoop:
     stabilizer: object
     design: object
     desired_state: object
+    timing: RunTiming
+
+
+def AddHumanoidFootWrenchZmp(builder, parts, options, timing: RunTiming, duration):
+    """The ankle F/T sensors of ``options`` as run (``sensor_params_as_run``)
+    and their ZMP (``AddFootWrenchZmp``), sampled at ``timing``, for a job
+    of ``duration`` s. Returns (sensor, zmp)."""
+    ft, _ = sensor_params_as_run(options)
+    return AddFootWrenchZmp(
+        builder,
+        parts.plant,
+        parts.robot,
+        ft,
+        duration=duration,
+        period=timing.period,
+        offset=timing.sample_offset,
+        seed=timing.ft_seed,
+    )
+
+
+def AddHumanoidImu(
+    builder, parts, options, timing: RunTiming, duration, imu_acceleration_port=None
+):
+    """The chest IMU of ``options`` as run (``sensor_params_as_run``) and its
+    attitude estimator (``AddImuAttitudeEstimator``), sampled at ``timing``,
+    for a job of ``duration`` s. Returns the ImuAttitude."""
+    _, imu = sensor_params_as_run(options)
+    return AddImuAttitudeEstimator(
+        builder,
+        parts.plant,
+        parts.robot.imu_frame,
+        imu,
+        options.attitude_estimator,
+        imu_acceleration_port,
+        duration,
+        period=timing.period,
+        imu_offset=timing.sample_offset,
+        estimator_offset=timing.estimator_offset,
+        integration_step=timing.plant_step,
+        seed=timing.imu_seed,
+    )
 
 
 def AddHumanoidLoop(
@@ -96,31 +148,31 @@ def AddHumanoidLoop(
     imu_acceleration_port=None,
     zmp_planned_port=None,
     *,
+    period,
     duration,
 ) -> HumanoidLoop:
-    """Adds the sensors and the stabilizer of ``options`` (as run:
-    ``options_as_run``), the stabilizer designed from the nominal robot's
-    ``figures`` in the job's posture and following ``zmp_ref_port``, and
-    drives the motors with ``desired_port`` plus the stabilizer's
-    correction, which the feet share as ``foot_shares_port`` plans ([right,
-    left], summing to 1). The IMU's
-    planned acceleration, if given, is taken out of its accelerometer
-    (``AddImuAttitudeEstimator``). The ZMP the pattern gives on its own is
-    ``zmp_planned_port`` (``DecoupledStabilizer``), by default the
-    reference. The job runs for ``duration`` s (the IMU's noise is drawn up
-    to then)."""
+    """Adds the sensors and the stabilizer of ``options`` at the control
+    ``period`` (s; as run: ``run_timing``, ``sensor_params_as_run``), the
+    loops ``stabilizer_on`` says, designed from the nominal robot's
+    ``figures`` in the job's posture (its attitude bandwidth resolved for
+    the robot: ``resolved_stabilizer_params``) and following
+    ``zmp_ref_port``, and drives the motors with ``desired_port`` plus the
+    stabilizer's correction, which the feet share as ``foot_shares_port``
+    plans ([right, left], summing to 1). The IMU's planned acceleration, if
+    given, is taken out of its accelerometer (``AddImuAttitudeEstimator``).
+    The ZMP the pattern gives on its own is ``zmp_planned_port``
+    (``DecoupledStabilizer``), by default the reference. The job runs for
+    ``duration`` s (the IMU's noise is drawn up to then).
+
+    Raises:
+        OptionsError: for a control period off the plant's steps
+            (``run_timing``).
+    """
+    timing = run_timing(options, period)
     plant, robot = parts.plant, parts.robot
-    _, zmp = AddFootWrenchZmp(
-        builder, plant, robot, options.ft_sensor, duration=duration
-    )
-    imu = AddImuAttitudeEstimator(
-        builder,
-        plant,
-        robot.imu_frame,
-        options.imu_noise,
-        options.attitude_estimator,
-        imu_acceleration_port,
-        duration,
+    _, zmp = AddHumanoidFootWrenchZmp(builder, parts, options, timing, duration)
+    imu = AddHumanoidImu(
+        builder, parts, options, timing, duration, imu_acceleration_port
     )
     fall_detector = AddFallDetector(
         builder,
@@ -130,12 +182,20 @@ def AddHumanoidLoop(
         FALL_TILT,
     )
     stabilizer = design = None
-    if options.stabilizer and (options.zmp_control or options.attitude_control):
-        params = options.stabilizer_params
+    on = stabilizer_on(options)
+    if on["zmp_control"] or on["attitude_control"]:
+        params = resolved_stabilizer_params(options.stabilizer_params, options.robot)
         # The stabilizer knows the nominal robot, not the model error.
-        design = DesignDecoupledStabilizer(params, figures)
+        design = DesignDecoupledStabilizer(params, figures, period=timing.period)
         stabilizer = builder.AddNamedSystem(
-            "stabilizer", DecoupledStabilizer(design, params)
+            "stabilizer",
+            DecoupledStabilizer(
+                design,
+                params,
+                zmp_control=on["zmp_control"],
+                attitude_control=on["attitude_control"],
+                attitude_start_time=timing.attitude_start_time,
+            ),
         )
         planned = zmp_ref_port if zmp_planned_port is None else zmp_planned_port
         _connect_stabilizer(
@@ -163,6 +223,7 @@ def AddHumanoidLoop(
         stabilizer,
         design,
         desired_state,
+        timing,
     )
 
 
@@ -203,8 +264,7 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
         **extra,
         "desired_state": loop.desired_state,
     }
-    if loop.stabilizer is not None:
-        stabilizer = loop.stabilizer
+    if (stabilizer := loop.stabilizer) is not None:
         ports["correction"] = stabilizer.get_desired_state_correction_output_port()
     logs = LogSignals(builder, ports, period)
     for name in ("zmp_ref", "zmp_measured", "desired_state"):
@@ -222,7 +282,8 @@ class HumanoidDiagram:
     Args:
         loop: the HumanoidLoop around the plant.
         logs: name -> LoggedSignal (AddHumanoidLogsAndPorts).
-        options: the options as run (``options_as_run``).
+        options: the job's options (as run, the derived values aside:
+            ``HumanoidLoop.timing``).
         q0, X_WPelvis0: the initial posture (joint angles rad, pelvis pose).
         duration: s, how long the job runs.
     """

@@ -1,9 +1,13 @@
 """The options the humanoid's jobs share (the walk's HumanoidWalkOptions
 and the balance test's BalanceOptions build on HumanoidLoopOptions), and
-the settings they imply: the standing time, and the options as a run uses
-them (``options_as_run``), which is what a run writes to options.yaml.
+what they imply: the standing time, the loops that run (``stabilizer_on``),
+the sensors as a run uses them (``sensor_params_as_run``: ideal ones with
+``sensor_noise`` off), and what a run at a control period derives from
+them (``run_timing``: the sensors' and the stabilizer's timing and the
+sensors' seeds). None of the derived values is an option: a run writes its
+options to options.yaml as they were given.
 
-The sensors deliver at the control period (``options_as_run``), sampled
+The sensors deliver at the control period (``run_timing``), sampled
 half a plant step before the controller's tick, and the attitude estimator
 reads the IMU a quarter step before it. At each time the plant's step runs
 first (its output ports are sampled), then the discrete updates, which read
@@ -30,7 +34,7 @@ import math
 from pydrake.multibody.plant import MultibodyPlantConfig
 
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.systems.control.stabilizer import StabilizerParams
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.disturbance.push import Push
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
@@ -55,8 +59,8 @@ class HumanoidLoopOptions:
             (``models.robot_file.builtin_robots``) or a robot file's path; in
             Python also a RobotFile (such options don't write as YAML).
         stabilizer: bool, master switch of Kaynov's stabilizer.
-        zmp_control: bool, its ankle ZMP loop.
-        attitude_control: bool, its hip attitude loop.
+        zmp_control: bool, its ankle ZMP loop (``stabilizer_on``).
+        attitude_control: bool, its hip attitude loop (``stabilizer_on``).
         com_offset: [dx, dy] m, shift of the trunk CoM from what the pattern
             and the stabilizer assume (model error).
         payload: kg, point mass at the trunk CoM (model error).
@@ -64,25 +68,24 @@ class HumanoidLoopOptions:
             (``systems/disturbance/push.py``); none by default.
         sensor_noise: bool; on, the sensors of ``ft_sensor`` and
             ``imu_noise``; off, ideal ones (no noise, no bias) with the same
-            ranges (``options_as_run``).
-        seed: int, the noise seed of both sensors (it replaces theirs).
+            ranges (``sensor_params_as_run``).
+        seed: int, the noise seed of both sensors (``run_timing``).
         record: bool, record the Meshcat replay.
         quiet: bool, no progress line.
         plant: MultibodyPlantConfig of the discrete plant (time_step s,
             contact approximation).
         ft_sensor: FootWrenchSensorParams of the ankle F/T sensors (0.5 N and
-            0.05 N m per sample at 1 kHz); its period and offset are set
-            from the control period and the plant's step.
+            0.05 N m per sample at 1 kHz); when they are read comes from the
+            control period and the plant's step (``run_timing``).
         imu_noise: ImuNoiseParams of the chest IMU (a MEMS IMU,
-            TypicalMemsImuNoise); its period, offset and integration step
-            are set likewise.
+            TypicalMemsImuNoise); when it delivers and the step it
+            integrates at come likewise.
         attitude_estimator: AttitudeEstimatorParams; its alignment_delay and
-            alignment_time make ``standing_time`` (module docstring); its
-            period and offset are set likewise.
-        stabilizer_params: StabilizerParams of both loops; its period, its
-            two switches and its attitude_start_time are set from the control
-            period, ``zmp_control``, ``attitude_control`` and
-            ``standing_time``.
+            alignment_time make ``standing_time`` (module docstring); when it
+            updates comes likewise.
+        stabilizer_params: StabilizerParams of both loops, which run at the
+            control period when ``stabilizer_on`` says, the attitude loop
+            from ``standing_time`` on (``run_timing``).
     """
 
     robot: str = "humanoid"
@@ -118,6 +121,15 @@ class HumanoidLoopOptions:
         default_factory=StabilizerParams
     )
 
+    def check(self, fail):
+        """Refuses the values a humanoid job can't use (``check_options``)."""
+        if len(self.com_offset) != 2 or not all(abs(v) < 1.0 for v in self.com_offset):
+            fail("com_offset", f"expected [dx, dy] < 1 m, got {self.com_offset}")
+        if not 0.0 <= self.payload < float("inf"):
+            fail("payload", f"must be a finite mass >= 0 kg, got {self.payload}")
+        if not self.plant.time_step > 0.0:
+            fail("plant.time_step", f"must be > 0 s, got {self.plant.time_step}")
+
 
 def standing_time(options: HumanoidLoopOptions) -> float:
     """s of standing before the attitude loop (and a balance excitation)
@@ -135,38 +147,13 @@ def stabilizer_on(options: HumanoidLoopOptions) -> dict:
     }
 
 
-def options_as_run(options: HumanoidLoopOptions, period: float):
-    """``options`` (of any subclass) as a run at the control ``period`` (s)
-    uses them: the sensors seeded with ``seed`` and ideal when
-    ``sensor_noise`` is off, sampled at the control period (module
-    docstring); the stabilizer's period, switches and attitude_start_time
-    set. Applying it twice changes nothing.
-
-    Raises:
-        OptionsError: when the control period is not a multiple of the
-            plant's step (the samples would not fall between plant steps).
-    """
-    step = options.plant.time_step
-    steps = period / step
-    if round(steps) < 1 or not math.isclose(steps, round(steps), rel_tol=1e-9):
-        raise OptionsError(
-            f"plant time_step {step:g} s: the control period {period:g} s must "
-            "be a multiple of it"
-        )
-    sample = sample_offset(period, step)
-    ft = dataclasses.replace(
-        options.ft_sensor, seed=options.seed, period=period, offset=sample
-    )
-    imu = dataclasses.replace(
-        options.imu_noise,
-        seed=options.seed,
-        period=period,
-        offset=sample,
-        integration_step=step,
-    )
-    estimator = dataclasses.replace(
-        options.attitude_estimator, period=period, offset=period - 0.25 * step
-    )
+def sensor_params_as_run(
+    options: HumanoidLoopOptions,
+) -> tuple[FootWrenchSensorParams, ImuNoiseParams]:
+    """The F/T sensors' and the IMU's params a run of ``options`` uses:
+    the options' own with ``sensor_noise`` on; off, ideal sensors (no
+    noise, no bias, no drift) with the same ranges."""
+    ft, imu = options.ft_sensor, options.imu_noise
     if not options.sensor_noise:
         ft = dataclasses.replace(
             ft,
@@ -183,17 +170,60 @@ def options_as_run(options: HumanoidLoopOptions, period: float):
             accel_noise_density=0.0,
             accel_bias=[0.0] * 3,
         )
-    stabilizer = dataclasses.replace(
-        options.stabilizer_params,
+    return ft, imu
+
+
+@dataclasses.dataclass(frozen=True)
+class RunTiming:
+    """What a run at a control period derives from its options
+    (``run_timing``), handed to the sensors and the stabilizer.
+
+    Args:
+        period: s, the control period: the stabilizer runs at it, and the
+            F/T sensors, the IMU and the attitude estimator deliver at it.
+        plant_step: s, the plant's ``time_step``: the IMU integrates the
+            ideal signals at it.
+        sample_offset: s, the F/T sensors' and the IMU's first sample, half
+            a plant step before the first tick (``noise.sample_offset``).
+        estimator_offset: s, the attitude estimator's first update, a
+            quarter plant step before the first tick (module docstring).
+        attitude_start_time: s, when the attitude loop starts:
+            ``standing_time`` (the IMU's static alignment has ended).
+        ft_seed: the F/T sensors' noise seed: the options' ``seed``.
+        imu_seed: the IMU's noise seed: the options' ``seed`` too (the two
+            draw from different Philox streams).
+    """
+
+    period: float
+    plant_step: float
+    sample_offset: float
+    estimator_offset: float
+    attitude_start_time: float
+    ft_seed: int
+    imu_seed: int
+
+
+def run_timing(options: HumanoidLoopOptions, period: float) -> RunTiming:
+    """The RunTiming of ``options`` (of any subclass) run at the control
+    ``period`` (s) on the plant of ``options.plant``.
+
+    Raises:
+        OptionsError: when the control period is not a multiple of the
+            plant's step (the samples would not fall between plant steps).
+    """
+    step = options.plant.time_step
+    steps = period / step
+    if round(steps) < 1 or not math.isclose(steps, round(steps), rel_tol=1e-9):
+        raise OptionsError(
+            f"plant time_step {step:g} s: the control period {period:g} s must "
+            "be a multiple of it"
+        )
+    return RunTiming(
         period=period,
-        zmp_control=bool(options.zmp_control),
-        attitude_control=bool(options.attitude_control),
+        plant_step=step,
+        sample_offset=sample_offset(period, step),
+        estimator_offset=period - 0.25 * step,
         attitude_start_time=standing_time(options),
-    )
-    return dataclasses.replace(
-        options,
-        ft_sensor=ft,
-        imu_noise=imu,
-        attitude_estimator=estimator,
-        stabilizer_params=stabilizer,
+        ft_seed=int(options.seed),
+        imu_seed=int(options.seed),
     )

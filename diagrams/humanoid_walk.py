@@ -31,11 +31,10 @@ from zmpwalk.diagrams.humanoid_loop import (
 )
 from zmpwalk.diagrams.humanoid_options import (
     HumanoidLoopOptions,
-    options_as_run,
     stabilizer_on,
     standing_time,
 )
-from zmpwalk.diagrams.options import OptionsError
+from zmpwalk.diagrams.options import check_one_of, check_options
 from zmpwalk.diagrams.results.humanoid_log import columns_and_metrics, design_metrics
 from zmpwalk.diagrams.results.humanoid_plots import walk_figure
 from zmpwalk.diagrams.results.painter import LazyFigures
@@ -53,7 +52,7 @@ from zmpwalk.systems.kinematics.whole_body_ik import (
     HumanoidPattern,
 )
 from zmpwalk.systems.pattern.convolution import ConvolutionGenerator
-from zmpwalk.systems.pattern.generators import METHODS
+from zmpwalk.systems.pattern.generators import DEFAULT_GENERATOR, METHODS
 from zmpwalk.systems.pattern.walking_pattern import (
     PlanWalkingPattern,
     WalkingPattern,
@@ -86,13 +85,18 @@ class HumanoidWalkOptions(HumanoidLoopOptions):
             the multibody-corrected reference, with the whole-body IK in the
             loop and the feed-forward played back.
         pattern: WalkingPatternOptions (multibody corrections, compliance
-            feed-forward, swing clearance); its generator is ``generator``.
+            feed-forward, swing clearance).
     """
 
-    generator: str = "convolution-exact"
+    generator: str = DEFAULT_GENERATOR
     pattern: WalkingPatternOptions = dataclasses.field(
         default_factory=WalkingPatternOptions
     )
+
+    def check(self, fail):
+        """Refuses the values a walk can't use (``options.check_options``)."""
+        super().check(fail)
+        check_one_of(fail, "generator", self.generator, METHODS)
 
 
 @dataclasses.dataclass
@@ -121,9 +125,10 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
     # The solves start from the posture the robot stands in.
     standing = (z_c, q0, X_WPelvis0)
     ik = HumanoidCentroidalIk(robot, max_iterations=50, standing=standing)
-    pattern_options = dataclasses.replace(options.pattern, generator=options.generator)
-    pattern = PlanWalkingPattern(reference, period, z_c, ik, pattern_options)
-    n_preview = int(round(pattern_options.preview / period))
+    pattern = PlanWalkingPattern(
+        reference, period, z_c, ik, options.pattern, generator=options.generator
+    )
+    n_preview = int(round(options.pattern.preview / period))
     if options.generator not in ONLINE_METHODS:
         # Everything is planned: C++ sources, exact at the control samples.
         sources = {
@@ -160,7 +165,7 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
         source.get_zmp_preview_output_port(), generator.get_zmp_preview_input_port()
     )
     feet = builder.AddNamedSystem(
-        "swing_foot", SwingFootTrajectory(pattern_options.clearance)
+        "swing_foot", SwingFootTrajectory(options.pattern.clearance)
     )
     builder.Connect(
         source.get_contact_schedule_output_port(),
@@ -213,19 +218,15 @@ def MakeHumanoidWalkDiagram(
 
     Raises:
         ScenarioError: for a sagittal scenario (``require_feet_apart``).
-        OptionsError: for an unknown generator.
+        OptionsError: for options the walk refuses (``HumanoidWalkOptions.check``).
         RobotFileError: for a robot file that can't be used.
     """
     require_feet_apart(scenario)
     options = options or HumanoidWalkOptions()
-    if options.generator not in METHODS:
-        raise OptionsError(
-            f"generator '{options.generator}' is not one of {', '.join(METHODS)}"
-        )
+    check_options(options, "options")
     robot = load_robot_file(options.robot)
     figures = DeriveRobotFigures(robot, foot_separation=scenario.foot_separation)
     period = scenario.dt
-    options = options_as_run(options, period)
     scenario = dataclasses.replace(
         scenario,
         com_height=figures.com_height,
@@ -259,6 +260,7 @@ def MakeHumanoidWalkDiagram(
         desired_state,
         foot_shares.get_output_port(),
         imu_acceleration.get_output_port(),
+        period=period,
         duration=pattern.schedule.duration,
     )
     extra = {"com_ref": com_port, "schedule": schedule}

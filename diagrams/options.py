@@ -5,70 +5,54 @@ Each job's options are a dataclass (``HumanoidWalkOptions``,
 and writes; Drake's own config structs (``MultibodyPlantConfig``) nest in
 them. A run writes the options it ran with as ``options.yaml`` beside its
 results, and ``zmpwalk walk --options FILE`` reads such a file back.
+
+Values are checked where they are read, before any run: an options class
+(or one nested in it) may define ``check(fail)``, which calls
+``fail(field, reason)`` for the first value it refuses; ``check_options``
+runs them all (``yaml_file.check_values``) and raises an OptionsError
+naming where the options came from and the field.
 """
 
-import dataclasses
 from pathlib import Path
 
-import yaml
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed
+
+from zmpwalk.yaml_file import YamlFileError, check_values, load_typed, read_text
 
 OPTIONS_FILE = "options.yaml"
 # The scenario a walk runs when it is given none, by robot kind.
 DEFAULT_SCENARIOS = {"humanoid": "kaynov-ten-steps", "planar10": "shibuya-table3-lpm"}
 
 
-class OptionsError(ValueError):
+class OptionsError(YamlFileError):
     """Options that cannot be used; the message is one line for the user."""
 
 
 def load_options(path: str | Path, defaults):
     """The options of the YAML file ``path``: ``defaults`` (an options
-    dataclass, which also gives the schema) with the file's fields over it.
-    A field the schema lacks is an error.
+    dataclass, which also gives the schema) with the file's fields over it,
+    their values checked (``check_options``). A field the schema lacks is an
+    error.
 
     Raises:
-        OptionsError: naming the file, the field (when a value is bad) and
-            the reason, in one line.
+        OptionsError: naming the file, the field and the reason, in one line.
     """
-    try:
-        return yaml_load_typed(
-            schema=type(defaults), filename=str(path), defaults=defaults
-        )
-    except OSError as e:
-        raise OptionsError(f"{path}: cannot read: {e.strerror}") from None
-    except (RuntimeError, ValueError, TypeError, yaml.YAMLError) as e:
-        reason = " ".join(str(e).split())
-        field = _bad_field(path, defaults)
-        where = f"field '{field}': " if field else ""
-        raise OptionsError(f"{path}: {where}{reason}") from None
+    text = read_text(path, OptionsError)
+    options = load_typed(type(defaults), text, str(path), OptionsError, defaults)
+    check_options(options, str(path))
+    return options
 
 
-def _bad_field(path, defaults, data=None, prefix=""):
-    """The dotted name of the first field of the options file ``path`` whose
-    value ``yaml_load_typed`` refuses (its errors name no field), or None."""
-    if data is None:
-        try:
-            data = yaml.safe_load(Path(path).read_text())
-        except (OSError, yaml.YAMLError):
-            return None
-    if not isinstance(data, dict):
-        return None
-    for key, value in data.items():
-        try:
-            yaml_load_typed(
-                schema=type(defaults),
-                data=yaml.safe_dump({key: value}),
-                defaults=defaults,
-            )
-        except (RuntimeError, ValueError, TypeError):
-            inner = getattr(defaults, str(key), None)
-            if dataclasses.is_dataclass(inner) and isinstance(value, dict):
-                found = _bad_field(path, inner, value, f"{prefix}{key}.")
-                if found:
-                    return found
-            return f"{prefix}{key}"
-    return None
+def check_options(options, source: str, error=OptionsError) -> None:
+    """Raises ``error`` (an OptionsError class) ``source: field 'F':
+    reason`` for the first value that ``options`` refuses."""
+    check_values(options, source, error)
+
+
+def check_one_of(fail, name: str, value, allowed) -> None:
+    """``fail``s ``name`` when ``value`` is not one of ``allowed``."""
+    if value not in allowed:
+        fail(name, f"'{value}' is not one of {', '.join(map(str, allowed))}")
 
 
 def options_text(options) -> str:

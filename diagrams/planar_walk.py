@@ -27,6 +27,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from zmpwalk.diagrams.options import check_one_of, check_options
 from zmpwalk.diagrams.planar_disturbance import (
     AddKneeDisturbance,
     KneeDisturbance,
@@ -62,7 +63,6 @@ from zmpwalk.systems.pattern.walking_pattern import WalkingPattern
 from zmpwalk.systems.planning.contact_schedule import ContactScheduleTrajectory
 from zmpwalk.systems.planning.scenario import Scenario, require_sagittal
 from zmpwalk.systems.sensors.fall_detector import AddFallDetector
-from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 from zmpwalk.systems.sensors.noise import sample_offset
 
@@ -124,6 +124,18 @@ class PlanarWalkOptions:
         )
     )
 
+    def check(self, fail):
+        """Refuses the values a walk can't use (``options.check_options``)."""
+        from zmpwalk.systems.pattern.sagittal_planner import PLANNERS
+
+        check_one_of(fail, "planner", self.planner, PLANNERS)
+        check_one_of(fail, "servo", self.servo, SERVO_KINDS)
+        check_one_of(fail, "nominal_inertia", self.nominal_inertia, NOMINAL_INERTIAS)
+        if not 0.0 <= self.payload < float("inf"):
+            fail("payload", f"must be a finite mass >= 0 kg, got {self.payload}")
+        if not self.plant.time_step > 0.0:
+            fail("plant.time_step", f"must be > 0 s, got {self.plant.time_step}")
+
 
 @dataclasses.dataclass
 class PlanarWalkHandles:
@@ -179,17 +191,11 @@ def MakePlanarWalkDiagram(
 
     Raises:
         ScenarioError: for a scenario with lateral feet (``require_sagittal``).
-        ValueError: for an unknown servo or nominal inertia.
+        OptionsError: for options a walk refuses (``PlanarWalkOptions.check``).
     """
     require_sagittal(scenario)
     options = options or PlanarWalkOptions()
-    if options.servo not in SERVO_KINDS:
-        raise ValueError(f"servo must be one of {SERVO_KINDS}, got '{options.servo}'")
-    if options.nominal_inertia not in NOMINAL_INERTIAS:
-        raise ValueError(
-            f"nominal_inertia must be one of {NOMINAL_INERTIAS}, "
-            f"got '{options.nominal_inertia}'"
-        )
+    check_options(options, "options")
     builder = DiagramBuilder()
     _, plant, scene_graph, robot = MakePlanar10Plant(
         options.plant.time_step,
@@ -233,12 +239,17 @@ def MakePlanarWalkDiagram(
     planned["zmp_multibody_planned"] = PiecewisePolynomial.FirstOrderHold(
         pattern.t, pattern.zmp_multibody.T
     )
-    # The F/T ZMP is read at the log's period: sampled then, not at 1 kHz.
-    ft = FootWrenchSensorParams(
+    # The F/T ZMP is read at the log's period: sampled then, not at 1 kHz,
+    # by ideal sensors (FootWrenchSensorParams' defaults: the seed draws
+    # nothing).
+    _, zmp = AddFootWrenchZmp(
+        builder,
+        plant,
+        robot,
         period=CONTROL_PERIOD,
         offset=sample_offset(CONTROL_PERIOD, options.plant.time_step),
+        seed=0,
     )
-    _, zmp = AddFootWrenchZmp(builder, plant, robot, ft)
     base = robot.floating_joint.position_start()
     fall_detector = AddFallDetector(
         builder,

@@ -16,13 +16,16 @@ raises ``RobotFileError``, one line naming the file, the field and the reason.
 
 # No postponed annotations here: yaml_load_typed reads the field types.
 import dataclasses
-import re
 from pathlib import Path
 
-import yaml
-from pydrake.common.yaml import yaml_load_typed
-
 from zmpwalk.models.contact import Sole, SoleContact
+from zmpwalk.yaml_file import (
+    YamlFileError,
+    check_values,
+    load_typed,
+    one_line,
+    read_text,
+)
 
 ROBOT_DIR = Path(__file__).resolve().parent / "robots"
 SIDES = ("right", "left")
@@ -32,13 +35,17 @@ LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_r
 HELD_BY = ("weld", "posture")
 
 
-class RobotFileError(ValueError):
+class RobotFileError(YamlFileError):
     """A robot file that cannot be used; the message is one line:
     ``FILE: field FIELD: REASON``."""
 
     def __init__(self, path, field, reason):
-        super().__init__(f"{path}: field '{field}': {' '.join(str(reason).split())}")
+        super().__init__(f"{path}: field '{field}': {one_line(reason)}")
         self.path, self.field, self.reason = str(path), field, reason
+
+    @classmethod
+    def at(cls, source, field, reason):
+        return cls(source, field or "yaml", reason)
 
 
 @dataclasses.dataclass
@@ -230,6 +237,11 @@ class RobotFile:
     def error(self, field, reason) -> RobotFileError:
         return RobotFileError(self.path or self.name, field, reason)
 
+    def check(self, fail):
+        """Refuses what can't be used, as far as it can be told without the
+        description (``yaml_file.check_values``)."""
+        _check_robot_file(self, fail)
+
 
 def builtin_robots() -> dict:
     """name -> path of the built-in robot files."""
@@ -242,7 +254,7 @@ def load_robot_file(spec) -> RobotFile:
 
     Raises:
         RobotFileError: the file can't be read, has an unknown field or a
-            value of the wrong type, or fails ``check_robot_file``.
+            value of the wrong type, or fails ``RobotFile.check``.
     """
     if isinstance(spec, RobotFile):
         return spec
@@ -252,55 +264,44 @@ def load_robot_file(spec) -> RobotFile:
         raise RobotFileError(
             spec, "robot", f"no such file, nor a built-in robot ({names})"
         )
-    try:
-        robot = yaml_load_typed(schema=RobotFile, filename=str(path))
-    except (RuntimeError, ValueError, TypeError, yaml.YAMLError) as e:
-        unknown = re.search(r"fields \[([^\]]*)\] were unknown", str(e))
-        if unknown:
-            field = unknown.group(1).replace("'", "")
-            raise RobotFileError(path, field, "not a robot file field") from None
-        raise RobotFileError(path, "yaml", e) from None
+    robot = load_typed(RobotFile, read_text(path, RobotFileError), path, RobotFileError)
     robot.path = str(path)
-    check_robot_file(robot)
+    check_values(robot, path, RobotFileError)
     return robot
 
 
-def check_robot_file(robot: RobotFile) -> None:
-    """What can be checked without the description: required names, the
-    sole, positive masses and gains, the holding mode.
-
-    Raises:
-        RobotFileError: for the first field that fails.
-    """
+def _check_robot_file(robot: RobotFile, fail) -> None:
+    """What can be checked without the description (``RobotFile.check``):
+    required names, the sole, positive masses and gains, the holding mode."""
     for field in ("name", "floating_base", "trunk", "imu_frame"):
         if not getattr(robot, field):
-            raise robot.error(field, "missing required field")
+            fail(field, "missing required field")
     if not (robot.description.file or robot.description.package):
-        raise robot.error("description", "give a 'file' or a 'package'")
+        fail("description", "give a 'file' or a 'package'")
     for side in SIDES:
         leg = robot.leg(side)
         for role in (*LEG_ROLES, "sole_frame"):
             if not getattr(leg, role):
-                raise robot.error(f"{side}_leg.{role}", "missing required field")
+                fail(f"{side}_leg.{role}", "missing required field")
         if len(leg.sole_offset) != 3:
-            raise robot.error(f"{side}_leg.sole_offset", "must be [x, y, z]")
+            fail(f"{side}_leg.sole_offset", "must be [x, y, z]")
     feet = robot.feet
     for field in ("heel", "toe", "width"):
         if not getattr(feet, field) > 0.0:
-            raise robot.error(f"feet.{field}", "must be positive")
+            fail(f"feet.{field}", "must be positive")
     for field in ("sole_mass", "sole_thickness", "plate_mass", "bushing_link_mass"):
         if not getattr(feet, field) > 0.0:
-            raise robot.error(f"feet.{field}", "must be positive")
+            fail(f"feet.{field}", "must be positive")
     compliance = robot.ankle_compliance
     for field in ("stiffness", "damping"):
         values = getattr(compliance, field)
         if len(values) != 2 or min(values) < 0.0:
-            raise robot.error(f"ankle_compliance.{field}", "must be [roll, pitch] >= 0")
+            fail(f"ankle_compliance.{field}", "must be [roll, pitch] >= 0")
     if not robot.leg_gains.kp > 0.0:
-        raise robot.error("leg_gains.kp", "must be positive")
+        fail("leg_gains.kp", "must be positive")
     if robot.other_joints not in HELD_BY:
-        raise robot.error("other_joints", f"must be one of {', '.join(HELD_BY)}")
+        fail("other_joints", f"must be one of {', '.join(HELD_BY)}")
     if robot.other_joints == "posture" and not robot.posture_gains.kp > 0.0:
-        raise robot.error("posture_gains.kp", "must be positive to hold by posture")
+        fail("posture_gains.kp", "must be positive to hold by posture")
     if robot.posture.com_height < 0.0:
-        raise robot.error("posture.com_height", "must not be negative")
+        fail("posture.com_height", "must not be negative")

@@ -26,19 +26,20 @@ from zmpwalk.systems.control.ankle_zmp_lqr import (
     zmp_step_figures,
 )
 from zmpwalk.systems.control.compliant_ankle import LinearizeCompliantAnkle
-from zmpwalk.systems.control.stabilizer import (
-    StabilizerParams,
-)
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 
 MASS, LENGTH, STIFFNESS, DAMPING = 56.8, 0.709, 5000.0, 150.0
 PERIOD = 0.005
 STEP_FREQUENCY = 2 * np.pi / 0.8  # rad/s, kaynov-ten-steps: a step every 0.8 s
+# A fast loop for the pendulum tests: a faster offset estimate and a more
+# trusted measurement than the walk's (StabilizerParams' 3e-9 and 0.1).
+FAST_LOOP = StabilizerParams(disturbance_noise=3e-8, measurement_noise=1e-6)
 
 
 @pytest.fixture(scope="module")
 def design():
     lin = LinearizeCompliantAnkle(MASS, LENGTH, STIFFNESS, DAMPING, foot_mass=1.2)
-    return DesignAnkleZmpLoop(lin, PERIOD)
+    return DesignAnkleZmpLoop(lin, PERIOD, FAST_LOOP)
 
 
 def _simulate_pendulum(design, reference, offset, duration):
@@ -137,24 +138,14 @@ def test_humanoid_design_figures():
         figures.damping,
         foot_mass=figures.foot_mass,
     )
-    p = StabilizerParams()
-    design = DesignAnkleZmpLoop(
-        lin,
-        p.period,
-        p.zmp_weight,
-        p.command_weight,
-        p.reference_lean_weight,
-        p.process_noise,
-        p.disturbance_noise,
-        p.measurement_noise,
-    )
-    omega = np.logspace(-2, np.log10(np.pi / p.period), 400)
+    design = DesignAnkleZmpLoop(lin, PERIOD, StabilizerParams())
+    omega = np.logspace(-2, np.log10(np.pi / PERIOD), 400)
     assert abs(ZmpLoopSensitivity(design, [1e-4])[0]) <= 0.1
     assert np.abs(ZmpLoopSensitivity(design, omega)).max() <= 1.5
     assert abs(ZmpLoopSensitivity(design, [STEP_FREQUENCY])[0]) > 0.9
     t, zmp, _ = ZmpReferenceStep(design, 0.03, 2.0)
     outside = np.flatnonzero(np.abs(zmp - 0.03) > 0.003)
-    assert t[outside[-1]] + p.period <= 0.5
+    assert t[outside[-1]] + PERIOD <= 0.5
     assert zmp.min() < 0.0
     assert np.all(np.abs(design.closed_loop_poles) < 1.0)
 

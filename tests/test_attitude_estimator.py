@@ -1,8 +1,6 @@
 """Tests of the attitude estimator (zmpwalk.systems.sensors.attitude_estimator),
 fed through the IMU noise model."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 from hrp2_leg_ik import leg_ik
@@ -89,28 +87,28 @@ def _ideal_imu(t, positions, h=1e-4):
     return np.vstack([w_S, f_S]), np.array([roll, pitch])
 
 
-def _timed(noise_params, estimator_params, period):
-    """The two params at ``period`` (s) as the humanoid's runs time them
-    (``humanoid_options``): the IMU integrates at PERIOD and delivers half
-    an integration step before each tick, the estimator reads it a quarter
-    step before it."""
-    noise = dataclasses.replace(
-        noise_params,
+def _timing(period, seed=0):
+    """AddImuAttitudeEstimator's timing at ``period`` (s) as the humanoid's
+    runs time it (``humanoid_options.run_timing``): the IMU integrates at
+    PERIOD and delivers half an integration step before each tick, the
+    estimator reads it a quarter step before it; the noise from ``seed``."""
+    return dict(
         period=period,
-        offset=period - 0.5 * PERIOD,
+        imu_offset=period - 0.5 * PERIOD,
+        estimator_offset=period - 0.25 * PERIOD,
         integration_step=PERIOD,
+        seed=seed,
     )
-    estimator = dataclasses.replace(
-        estimator_params, period=period, offset=period - 0.25 * PERIOD
-    )
-    return noise, estimator
 
 
-def _run_estimator(readings, times, noise_params, estimator_params, period=PERIOD):
+def _run_estimator(
+    readings, times, noise_params, estimator_params, period=PERIOD, seed=0
+):
     """Feeds ideal readings (6, n) at `times` (every PERIOD) through the IMU
-    (``AddImuNoise``) and AttitudeEstimator, both at ``period``; returns the
-    [roll, pitch] logged every ``period`` (m, 2)."""
-    noise_params, estimator_params = _timed(noise_params, estimator_params, period)
+    (``AddImuNoise``, its noise from ``seed``) and AttitudeEstimator, both
+    at ``period`` (``_timing``); returns the [roll, pitch] logged every
+    ``period`` (m, 2)."""
+    timing = _timing(period, seed)
     builder = DiagramBuilder()
     source = builder.AddSystem(
         TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, readings))
@@ -123,8 +121,16 @@ def _run_estimator(readings, times, noise_params, estimator_params, period=PERIO
         demux.get_output_port(1),
         noise_params,
         times[-1],
+        period=period,
+        offset=timing["imu_offset"],
+        integration_step=PERIOD,
+        seed=seed,
     )
-    estimator = builder.AddSystem(AttitudeEstimator(estimator_params))
+    estimator = builder.AddSystem(
+        AttitudeEstimator(
+            estimator_params, period=period, offset=timing["estimator_offset"]
+        )
+    )
     builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
     builder.Connect(
         noise.get_accelerometer_output_port(), estimator.get_accelerometer_input_port()
@@ -213,7 +219,7 @@ def test_walking_motion_with_noise_and_bias(synthetic_walk, record_property, per
     times, readings, truth = synthetic_walk
     assert np.max(np.abs(readings[3:5])) > 1.0  # m/s^2: walking-like
     estimate = _run_estimator(
-        readings, times, TypicalMemsImuNoise(seed=5), AttitudeEstimatorParams(), period
+        readings, times, TypicalMemsImuNoise(), AttitudeEstimatorParams(), period, 5
     )
     error = _errors_deg(estimate, truth, period)
     rms = np.sqrt(np.mean(error**2, axis=0))
@@ -225,7 +231,7 @@ def test_walking_motion_with_noise_and_bias(synthetic_walk, record_property, per
 
     unaligned = AttitudeEstimatorParams(alignment_time=0.0)
     estimate = _run_estimator(
-        readings, times, TypicalMemsImuNoise(seed=5), unaligned, period
+        readings, times, TypicalMemsImuNoise(), unaligned, period, 5
     )
     error = _errors_deg(estimate, truth, period)
     rms_unaligned = np.sqrt(np.mean(error**2, axis=0))
@@ -242,8 +248,9 @@ def test_same_seed_same_estimate(synthetic_walk):
         _run_estimator(
             readings[:, :n],
             times[:n],
-            TypicalMemsImuNoise(seed=seed),
+            TypicalMemsImuNoise(),
             AttitudeEstimatorParams(),
+            seed=seed,
         )
         for seed in (1, 1, 2)
     ]
@@ -277,11 +284,14 @@ def test_standing_tilted_humanoid(record_property, period):
     builder.Connect(
         hold.get_output_port(), plant.get_desired_state_input_port(robot.model_instance)
     )
-    noise, estimator = _timed(
-        TypicalMemsImuNoise(seed=3), AttitudeEstimatorParams(), period
-    )
     imu = AddImuAttitudeEstimator(
-        builder, plant, robot.imu_frame, noise, estimator, duration=3.5
+        builder,
+        plant,
+        robot.imu_frame,
+        TypicalMemsImuNoise(),
+        AttitudeEstimatorParams(),
+        duration=3.5,
+        **_timing(period, seed=3),
     )
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()
@@ -341,8 +351,19 @@ def _sled_attitude(acceleration, compensate, params, duration):
         expected = builder.AddSystem(
             TrajectorySource(PiecewisePolynomial.FirstOrderHold(times, planned))
         ).get_output_port()
+    # Ideal, every plant step from the start.
     imu = AddImuAttitudeEstimator(
-        builder, plant, sled.body_frame(), ImuNoiseParams(), params, expected
+        builder,
+        plant,
+        sled.body_frame(),
+        ImuNoiseParams(),
+        params,
+        expected,
+        period=PERIOD,
+        imu_offset=0.0,
+        estimator_offset=0.0,
+        integration_step=PERIOD,
+        seed=0,
     )
     log = LogVectorOutput(imu.estimator.get_roll_pitch_output_port(), builder, 0.01)
     simulator = Simulator(builder.Build())

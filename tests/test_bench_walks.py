@@ -11,6 +11,7 @@ from zmpwalk.systems.planning.scenario import load_scenario
 SCENARIO = "shibuya-table4-stop"
 
 
+@pytest.mark.slow
 def test_planar_plant_alone_walks_the_walk():
     """On Drake's implicit PD, planar10's walk plays its joint pattern back
     open-loop, so the plant alone replaying that pattern from the same

@@ -132,6 +132,7 @@ def test_bad_scenario_file_is_one_line_exit_2(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_walk_without_stabilizer_falls_with_exit_3(tmp_path):
     """The main job's contract for a fall: with a 15 cm trunk CoM error the
     pattern does not know and no stabilizer, Kaynov's walk loses balance;
@@ -412,13 +413,16 @@ def test_options_file_under_the_flags_names_the_folder(tmp_path):
 @pytest.mark.parametrize(
     "args, needle",
     [
-        (["walk", "--options", "FILE"], "['bogus'] were unknown"),
+        (["walk", "--options", "FILE"], "field 'bogus': unknown field"),
         (["walk", "--options", "FILE:seed: banana"], "field 'seed': invalid literal"),
         (
             ["walk", "--options", "FILE:imu_noise:\n  gyro_limit: fast"],
             "field 'imu_noise.gyro_limit': could not convert",
         ),
-        (["balance", "--options", "FILE"], "excite must be 'ankle', 'hip', 'zmp-step'"),
+        (
+            ["balance", "--options", "FILE"],
+            "field 'excite': must be 'ankle', 'hip', 'zmp-step'",
+        ),
         (
             ["balance", "--excite", "hip", "--frequency-hz", "1"],
             "required: --amplitude-deg",
@@ -486,6 +490,7 @@ def test_out_folder_of_other_files_is_refused_exit_2(tmp_path):
     assert [p.name for p in out.iterdir()] == ["notes.txt"]
 
 
+@pytest.mark.slow
 def test_balance_zmp_step_writes_the_reference_and_measured_zmp(tmp_path):
     """zmpwalk balance --excite zmp-step --amplitude-m 0.03 (its hold
     shortened to 1 s by an options file): exit 0, log.csv with the reference
@@ -567,6 +572,7 @@ def test_bad_study_file_is_one_line_exit_2(text, needle, tmp_path, capsys):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):
     """Nothing listening at --scheduler: exit 2 and one line naming it, after
     the connection timeout; no study folder."""

@@ -19,7 +19,6 @@ from zmpwalk.models.humanoid import MakeHumanoidPlant
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture, walking_posture
 from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.sensors.contact_zmp import AddContactZmp
-from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.ft_zmp import (
     AddFootWrenchZmp,
     ZmpFromFootWrenches,
@@ -27,6 +26,8 @@ from zmpwalk.systems.sensors.ft_zmp import (
 )
 
 PERIOD = 1e-3  # s, sensor and log period (the plant's step)
+# Ideal sensors read and the ZMP sampled at every plant step from the start.
+EVERY_STEP = dict(period=PERIOD, offset=0.0, seed=0)
 
 
 def _posture(X_WPelvis, p_WFeet):
@@ -68,7 +69,9 @@ def _simulate(q, X_WPelvis, duration, push=None, zmp_params=None):
         builder.Connect(
             source.get_output_port(), plant.get_applied_spatial_force_input_port()
         )
-    _, zmp = AddFootWrenchZmp(builder, plant, robot, zmp_params=zmp_params)
+    _, zmp = AddFootWrenchZmp(
+        builder, plant, robot, zmp_params=zmp_params, **EVERY_STEP
+    )
     truth = AddContactZmp(builder, plant, [robot.sole[s] for s in SIDES])
     ports = [
         zmp.get_zmp_measured_output_port(),
@@ -108,7 +111,7 @@ def test_cop_formula_against_point_forces():
     X_WPelvis = RigidTransform(RollPitchYaw(0.05, -0.1, 0.2), [0.1, 0.05, 0.72])
     q = np.tile([0.1, 0.05, -0.4, 0.8, -0.3, -0.05], 2)
     SetHumanoidPosture(plant, context, robot, q, X_WPelvis)
-    system = ZmpFromFootWrenches(plant, robot)
+    system = ZmpFromFootWrenches(plant, robot, period=PERIOD, offset=0.0)
     system_context = system.CreateDefaultContext()
     system.get_body_poses_input_port().FixValue(
         system_context, plant.get_body_poses_output_port().Eval(context)
@@ -231,11 +234,13 @@ def test_sampled_at_the_control_period_equals_the_plant_rate_zmp():
     down settles (its ZMP moves); between its samples it holds."""
     q, X_WPelvis = walking_posture("humanoid")
     builder, plant, robot = _holding(q)
-    # The defaults: the sensors read and the ZMP sampled every plant step.
-    _, fast = AddFootWrenchZmp(builder, plant, robot, name_prefix="plant_rate_")
+    _, fast = AddFootWrenchZmp(
+        builder, plant, robot, name_prefix="plant_rate_", **EVERY_STEP
+    )
     control = 5e-3
-    slow_params = FootWrenchSensorParams(period=control, offset=control - PERIOD / 2)
-    _, slow = AddFootWrenchZmp(builder, plant, robot, slow_params)
+    _, slow = AddFootWrenchZmp(
+        builder, plant, robot, period=control, offset=control - PERIOD / 2, seed=0
+    )
     ports = [s.get_zmp_measured_output_port() for s in (fast, slow)]
     ports += [s.get_foot_normal_forces_output_port() for s in (fast, slow)]
     loggers = [LogVectorOutput(port, builder, control) for port in ports]

@@ -5,6 +5,7 @@ import pytest
 import scipy.signal
 
 from zmpwalk.diagrams.humanoid_balance import (
+    CONTROL_PERIOD,
     FOOT_SEPARATION,
     BalanceOptions,
     MakeHumanoidBalanceDiagram,
@@ -19,6 +20,7 @@ from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import LEG_ROLES
 from zmpwalk.systems.control.ankle_zmp_lqr import ZmpLoopFigures
 from zmpwalk.systems.control.stabilizer import DesignDecoupledStabilizer
+from zmpwalk.systems.control.stabilizer_params import resolved_stabilizer_params
 
 
 @pytest.mark.parametrize(
@@ -34,12 +36,16 @@ def test_each_test_runs_the_loop_it_exercises(excite, zmp, attitude):
     assert (resolved.zmp_control, resolved.attitude_control) == (zmp, attitude)
     kept = resolved_balance_options(BalanceOptions(excite=excite, zmp_control=True))
     assert kept.zmp_control is True
-    with pytest.raises(OptionsError, match="excite must be 'ankle', 'hip', 'zmp-"):
+    with pytest.raises(
+        OptionsError, match="field 'excite': must be 'ankle', 'hip', 'zmp-"
+    ):
         resolved_balance_options(BalanceOptions(excite="knee"))
-    with pytest.raises(OptionsError, match="frequency_hz must be positive"):
+    with pytest.raises(OptionsError, match="field 'frequency_hz': must be positive"):
         resolved_balance_options(BalanceOptions(frequency_hz=0.0))
     for step in (0.0, -0.01, 0.12):
-        with pytest.raises(OptionsError, match="amplitude_m must be between 0 and"):
+        with pytest.raises(
+            OptionsError, match="field 'amplitude_m': must be between 0 and"
+        ):
             resolved_balance_options(
                 BalanceOptions(excite="zmp-step", amplitude_m=step)
             )
@@ -112,6 +118,7 @@ def _first_order_lag_peak(amplitude_deg, frequency_hz, cycles, ramp_time, bandwi
     return float(np.max(np.abs(y)))
 
 
+@pytest.mark.slow
 def test_balance_ankle_excitation():
     """The attitude test (Fig. 8), short: a 2 deg ankle excitation at 0.25 Hz
     (quasi-static) for half a period, noise off: the job runs, logs and
@@ -152,6 +159,7 @@ def test_balance_ankle_excitation():
     assert "balance.png" in result.figures
 
 
+@pytest.mark.slow
 def test_zmp_step_moves_the_measured_zmp_to_the_reference():
     """A 3 cm forward step of the reference ZMP while standing (noise off,
     the ZMP loop only), held 3 s: the reference steps at the excitation's
@@ -200,13 +208,14 @@ def test_zmp_step_moves_the_measured_zmp_to_the_reference():
     assert m["min_support_margin_standing_m"] > 0.0
     assert m["zmp_step_settle_time_s"] <= 0.5
     assert abs(final - 0.03) < 0.003
-    params = result.options.stabilizer_params  # as run
+    params = resolved_stabilizer_params(result.options.stabilizer_params, "humanoid")
     figures = DeriveRobotFigures("humanoid", foot_separation=FOOT_SEPARATION)
-    design = DesignDecoupledStabilizer(params, figures)
+    design = DesignDecoupledStabilizer(params, figures, period=CONTROL_PERIOD)
     for name, value in ZmpLoopFigures(design.zmp_loop).items():
         assert m[name] == value, name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fy, falls", [(50.0, False), (400.0, True)])
 def test_a_push_on_the_trunk(fy, falls):
     """A lateral push on the trunk held 0.1 s while standing with the

@@ -5,15 +5,22 @@ import dataclasses
 import numpy as np
 import pytest
 
+from zmpwalk.diagrams.humanoid_options import standing_time
 from zmpwalk.diagrams.humanoid_walk import (
     HumanoidWalkOptions,
     MakeHumanoidWalkDiagram,
     simulate_humanoid_walk,
 )
 from zmpwalk.diagrams.options import OptionsError
-from zmpwalk.models.robot_figures import DeriveRobotFigures
-from zmpwalk.systems.control.ankle_zmp_lqr import ZMP_LOOP_FIGURES, ZmpLoopFigures
-from zmpwalk.systems.control.stabilizer import DesignDecoupledStabilizer
+from zmpwalk.models.humanoid import MakeKinematicHumanoid
+from zmpwalk.models.robot_file import SIDES, load_robot_file
+from zmpwalk.systems.control.ankle_zmp_lqr import (
+    ZMP_LOOP_FIGURES,
+    DesignAnkleZmpLoop,
+    ZmpLoopFigures,
+)
+from zmpwalk.systems.control.compliant_ankle import LinearizeCompliantAnkle
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.planning.scenario import ScenarioError, load_scenario
 
 COLUMNS = (
@@ -35,27 +42,92 @@ def two_steps():
     return simulate_humanoid_walk(scenario, HumanoidWalkOptions())
 
 
+def _reference_zmp_loop():
+    """The sagittal ZMP loop designed directly (DesignAnkleZmpLoop on
+    Drake's linearization of the compliant-ankle pendulum) from figures
+    taken here, not through DeriveRobotFigures: the pendulum is everything
+    above the ankle bushings (the plant's total mass less the bodies
+    outboard of the bushing joints), its length the robot file's CoM height
+    above the bushings' pivot (its height above the sole, feet flat at
+    q = 0), on one foot's pitch compliance from the robot file; the default
+    stabilizer parameters at the scenario's 5 ms control period."""
+    robot = load_robot_file("humanoid")
+    plant, handles = MakeKinematicHumanoid(robot)
+    context = plant.CreateDefaultContext()
+    bushings = [joint for side in SIDES for joint in handles.bushing_joints[side]]
+    feet = plant.GetBodiesKinematicallyAffectedBy([j.index() for j in bushings])
+    foot_mass = sum(plant.get_body(b).default_mass() for b in feet)
+    pivot = np.mean(
+        [
+            handles.bushing_joints[side][0]
+            .frame_on_parent()
+            .CalcPoseInWorld(context)
+            .translation()[2]
+            - handles.foot_frame[side].CalcPoseInWorld(context).translation()[2]
+            for side in SIDES
+        ]
+    )
+    # ankle_compliance's [roll, pitch]: the same, so the frontal loop is
+    # the sagittal one.
+    stiffness, damping = (
+        robot.ankle_compliance.stiffness,
+        robot.ankle_compliance.damping,
+    )
+    assert (stiffness[0], damping[0]) == (stiffness[1], damping[1])
+    params = StabilizerParams()
+    n = params.support_bushings
+    linearization = LinearizeCompliantAnkle(
+        plant.CalcTotalMass(context) - foot_mass,
+        robot.posture.com_height - pivot,
+        n * stiffness[1],
+        damping=n * damping[1],
+        foot_mass=foot_mass,
+    )
+    return DesignAnkleZmpLoop(
+        linearization, load_scenario("kaynov-ten-steps").dt, params
+    )
+
+
+@pytest.mark.slow
 def test_walk_reports_the_zmp_loop_figures_as_run(two_steps):
     """The walk's metrics carry the ZMP loop's figures on its linear model as
-    run (ZmpLoopFigures of the design of the options as run, the nominal
-    robot in its walking posture), |S| at the step frequency 2 pi /
-    (single + double support) = 2 pi / 0.8 s."""
-    options = two_steps.options
-    figures = DeriveRobotFigures("humanoid", foot_separation=0.19)
-    design = DesignDecoupledStabilizer(options.stabilizer_params, figures)
-    expected = ZmpLoopFigures(design.zmp_loop, 2 * np.pi / 0.8)
-    for name in ZMP_LOOP_FIGURES:
-        assert two_steps.metrics[name] == pytest.approx(expected[name], rel=1e-12)
+    run, |S| at the step frequency 2 pi / (single + double support) =
+    2 pi / 0.8 s, its bandwidth and feedback gain: those of the loop
+    designed from the robot file's and the plant's own figures
+    (``_reference_zmp_loop``), so a wrong figure on the walk's way to its
+    design (robot figures, posture, stabilizer parameters) shows here."""
+    reference = _reference_zmp_loop()
+    expected = ZmpLoopFigures(reference, 2 * np.pi / 0.8)
+    metrics = two_steps.metrics
+    assert metrics["com_height_m"] == pytest.approx(0.814, abs=1e-9)
     assert expected["zmp_loop_sensitivity_step"] is not None
+    # 1e-6: the posture solver's CoM height (0.814 within 1e-12 m) and the
+    # mass sums' round-off move the figures by up to 5e-8; 1 mm more
+    # pendulum length moves each by 4e-4 or more, 1 g more mass by 2e-7
+    # to 2e-6.
+    for name in ZMP_LOOP_FIGURES:
+        assert metrics[name] == pytest.approx(expected[name], rel=1e-6), name
+    assert metrics["zmp_loop_bandwidth_rad_s"] == pytest.approx(
+        reference.bandwidth, rel=1e-6
+    )
+    np.testing.assert_allclose(
+        metrics["zmp_feedback_gain"],
+        reference.feedback_gain.ravel(),
+        rtol=1e-6,
+        atol=1e-12,
+    )
 
 
+@pytest.mark.slow
 def test_two_step_walk_with_stabilizer(two_steps):
     """Two steps (and the closing step) of the Kaynov walk with the
     stabilizer, sensor noise and the 2 cm trunk CoM error: no fall, 0.4 m
     travelled (2 cm), the measured ZMP following its reference over the
     walking window (RMS <= 1.5 cm, largest <= 5 cm) with at least 2.5 cm to
     the support polygon's edge, trunk peaks below 1 deg, one log row per
-    5 ms with the log's columns, a replay, and the options as they ran."""
+    5 ms with the log's columns, a replay, and the hip attitude loop silent
+    until the IMU's alignment has ended (standing_time, 4 s) and acting
+    after it."""
     result = two_steps
     metrics, columns = result.metrics, result.columns
     assert list(metrics)[0] == "fell" and not metrics["fell"]
@@ -74,9 +146,16 @@ def test_two_step_walk_with_stabilizer(two_steps):
     assert metrics["max_trunk_roll_deg"] < 1.0
     assert "walk.png" in result.figures
     assert result.replay_html and "<html" in result.replay_html.lower()
-    assert result.options.stabilizer_params.attitude_start_time == 4.0
+    t = np.asarray(columns["t"])
+    hips = np.abs(
+        [columns[f"delta_{s}_hip_{a}"] for s in SIDES for a in ("roll", "pitch")]
+    ).max(axis=0)
+    start = standing_time(result.options)
+    assert start == 4.0
+    assert hips[t < start].max() == 0.0 and hips[t > start + 0.1].max() > 1e-4
 
 
+@pytest.mark.slow
 def test_ft_zmp_matches_contact_zmp_over_the_walk(two_steps):
     """The measured ZMP (F/T sensors -> per-foot CoP -> total ZMP) matches the
     ground truth from the plant's contact results within 2 mm RMS over the
@@ -91,7 +170,7 @@ def test_builder_refuses_a_sagittal_scenario_and_an_unknown_generator():
     one of METHODS, before it builds anything."""
     with pytest.raises(ScenarioError, match="humanoid needs its feet apart"):
         MakeHumanoidWalkDiagram(load_scenario("shibuya-table3-lpm"))
-    with pytest.raises(OptionsError, match="generator 'magic' is not one of"):
+    with pytest.raises(OptionsError, match="field 'generator': 'magic' is not one of"):
         MakeHumanoidWalkDiagram(
             load_scenario("kaynov-ten-steps"), HumanoidWalkOptions(generator="magic")
         )

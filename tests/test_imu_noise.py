@@ -22,14 +22,20 @@ from zmpwalk.systems.sensors.noise import (
 )
 
 STEP = 1e-3  # s, the integration step (the plant's)
+# The IMU delivering every 5 ms half an integration step before each tick,
+# as in a humanoid run.
+EVERY_5_MS = dict(period=5e-3, offset=4.5e-3)
 
 
-def _run(params, signals, duration=2.0, noise_duration=None):
+def _run(
+    params, signals, duration=2.0, noise_duration=None, *, period, offset=0.0, seed=0
+):
     """The IMU's samples for the ideal signals ``signals`` (a
-    PiecewisePolynomial of 6 rows: [w (rad/s); f (m/s^2)]), logged at its
-    period: (log times, gyro (n, 3), accelerometer (n, 3)). The log at
-    k period shows the last sample before it; the first two rows, before
-    any signal is averaged, are left out."""
+    PiecewisePolynomial of 6 rows: [w (rad/s); f (m/s^2)]), delivered every
+    ``period`` s from ``offset`` on (integrated at STEP, the noise from
+    ``seed``), logged at its period: (log times, gyro (n, 3), accelerometer
+    (n, 3)). The log at k period shows the last sample before it; the first
+    two rows, before any signal is averaged, are left out."""
     builder = DiagramBuilder()
     source = builder.AddSystem(TrajectorySource(signals))
     demux = builder.AddSystem(Demultiplexer([3, 3]))
@@ -40,9 +46,13 @@ def _run(params, signals, duration=2.0, noise_duration=None):
         demux.get_output_port(1),
         params,
         duration if noise_duration is None else noise_duration,
+        period=period,
+        offset=offset,
+        integration_step=STEP,
+        seed=seed,
     )
     logs = [
-        LogVectorOutput(port, builder, params.period)
+        LogVectorOutput(port, builder, period)
         for port in (
             noise.get_gyro_output_port(),
             noise.get_accelerometer_output_port(),
@@ -71,9 +81,8 @@ def test_imu_noise_statistics_and_seed():
         gyro_bias_random_walk=0.0,
         accel_noise_density=white_noise_density(0.2, 1e-3),
         accel_bias=[0.05, 0.0, -0.05],
-        seed=11,
     )
-    _, gyro, accel = _run(params, _still())
+    _, gyro, accel = _run(params, _still(), period=1e-3, seed=11)
     np.testing.assert_allclose(
         gyro.mean(axis=0), params.gyro_bias, atol=4 * 0.01 / np.sqrt(2000)
     )
@@ -82,14 +91,13 @@ def test_imu_noise_statistics_and_seed():
         accel.mean(axis=0), np.array(params.accel_bias) + [0, 0, GRAVITY], atol=0.02
     )
     np.testing.assert_allclose(accel.std(axis=0), 0.2, rtol=0.05)
-    np.testing.assert_array_equal(_run(params, _still())[1], gyro)
-    other = dataclasses.replace(params, seed=12)
-    assert not np.allclose(_run(other, _still())[1], gyro)
+    np.testing.assert_array_equal(_run(params, _still(), period=1e-3, seed=11)[1], gyro)
+    assert not np.allclose(_run(params, _still(), period=1e-3, seed=12)[1], gyro)
 
     walk = dataclasses.replace(
         params, gyro_noise_density=0.0, gyro_bias_random_walk=0.01
     )
-    steps = np.diff(_run(walk, _still())[1], axis=0)
+    steps = np.diff(_run(walk, _still(), period=1e-3, seed=11)[1], axis=0)
     assert steps.std() == pytest.approx(0.01 * np.sqrt(1e-3), rel=0.05)
 
 
@@ -98,14 +106,14 @@ def test_a_sample_is_the_mean_of_the_signal_over_its_period():
     of the ideal signal at the five integration steps before it, t_k - 4.5
     ms, ..., t_k - 0.5 ms (1e-12), for a quadratic signal: the continuous
     signal at the integration instants, averaged here by hand."""
-    params = ImuNoiseParams(period=5e-3, offset=4.5e-3, integration_step=STEP)
+    params = ImuNoiseParams()
     times = np.arange(0.0, 1.0 + STEP / 2, STEP)
     coefficients = np.array([1.0, -2.0, 0.5, 3.0, 0.0, 1.0])
     signal = np.outer(coefficients, times**2) + np.array(
         [[0.0], [0.1], [0.0], [0.0], [0.0], [GRAVITY]]
     )
     log_times, gyro, accel = _run(
-        params, PiecewisePolynomial.FirstOrderHold(times, signal), 0.9
+        params, PiecewisePolynomial.FirstOrderHold(times, signal), 0.9, **EVERY_5_MS
     )
     for t, row in zip(log_times, np.hstack([gyro, accel])):
         last_step = round((t - 0.5e-3) / STEP - 0.5)  # the step before t_k
@@ -122,13 +130,14 @@ def test_noise_density_gives_the_same_angle_random_walk_at_any_period():
     density = 0.02  # rad/s/sqrt(Hz)
     integrals = []
     for period in (1e-3, 5e-3):
-        params = ImuNoiseParams(
+        params = ImuNoiseParams(gyro_noise_density=density)
+        _, gyro, _ = _run(
+            params,
+            _still((0.0, 101.0)),
+            duration=100.0 + 3 * period,
             period=period,
-            integration_step=STEP,
-            gyro_noise_density=density,
             seed=2,
         )
-        _, gyro, _ = _run(params, _still((0.0, 101.0)), duration=100.0 + 3 * period)
         np.testing.assert_allclose(
             gyro.std(axis=0), white_noise_std(density, period), rtol=0.05
         )
@@ -146,23 +155,20 @@ def test_samples_are_the_mean_of_the_internal_samples_drawn_by_step():
     turn-on bias) and f + sigma_a n''_j, the normals of step j drawn from
     the seed by j: the definition, step by step, to 1e-12."""
     params = ImuNoiseParams(
-        period=5e-3,
-        offset=4.5e-3,
-        integration_step=STEP,
         gyro_noise_density=white_noise_density(0.01, 1e-3),
         gyro_bias=[0.1, -0.2, 0.3],
         gyro_bias_random_walk=0.05,
         accel_noise_density=white_noise_density(0.2, 1e-3),
-        seed=3,
     )
-    times, gyro, accel = _run(params, _still(), duration=0.2)
-    gaussian = CounterGaussian(params.seed, _IMU_NOISE_STREAM, 9)
+    seed, period = 3, EVERY_5_MS["period"]
+    times, gyro, accel = _run(params, _still(), duration=0.2, **EVERY_5_MS, seed=seed)
+    gaussian = CounterGaussian(seed, _IMU_NOISE_STREAM, 9)
     sigma_g = white_noise_std(params.gyro_noise_density, STEP)
     sigma_a = white_noise_std(params.accel_noise_density, STEP)
     sigma_b = params.gyro_bias_random_walk * np.sqrt(STEP)
     bias = np.array(params.gyro_bias)
     expected_gyro, expected_accel = [], []
-    for k in range(int(round(times[-1] / params.period))):
+    for k in range(int(round(times[-1] / period))):
         g, a = np.zeros(3), np.zeros(3)
         for j in range(5 * k, 5 * k + 5):
             n = gaussian.draw(j)
@@ -173,7 +179,7 @@ def test_samples_are_the_mean_of_the_internal_samples_drawn_by_step():
         expected_accel.append(a / 5)
     # The log at m periods shows the sample taken at offset + (m - 1) period,
     # which covers the steps 5 (m - 1) ... 5 m - 1: the mean at index m - 1.
-    rows = np.round(times / params.period).astype(int) - 1
+    rows = np.round(times / period).astype(int) - 1
     np.testing.assert_allclose(gyro, np.array(expected_gyro)[rows], rtol=0, atol=1e-12)
     np.testing.assert_allclose(
         accel, np.array(expected_accel)[rows], rtol=0, atol=1e-12
@@ -184,21 +190,23 @@ def test_noise_is_drawn_for_the_duration():
     """A noisy IMU needs the run's duration (ValueError without it); its
     noise is drawn up to then and one sample more (the same samples as a
     longer run's), and past that its readings are NaN, not held."""
-    params = ImuNoiseParams(
-        period=5e-3,
-        offset=4.5e-3,
-        integration_step=STEP,
-        gyro_noise_density=white_noise_density(0.01, 1e-3),
-        seed=4,
-    )
+    params = ImuNoiseParams(gyro_noise_density=white_noise_density(0.01, 1e-3))
+    timing = dict(**EVERY_5_MS, seed=4)
     builder = DiagramBuilder()
     source = builder.AddSystem(TrajectorySource(_still()))
     demux = builder.AddSystem(Demultiplexer([3, 3]))
     builder.Connect(source.get_output_port(), demux.get_input_port())
     with pytest.raises(ValueError, match="duration"):
-        AddImuNoise(builder, demux.get_output_port(0), demux.get_output_port(1), params)
-    times, gyro, _ = _run(params, _still(), duration=0.5, noise_duration=0.2)
-    _, longer, _ = _run(params, _still(), duration=0.5)
+        AddImuNoise(
+            builder,
+            demux.get_output_port(0),
+            demux.get_output_port(1),
+            params,
+            integration_step=STEP,
+            **timing,
+        )
+    times, gyro, _ = _run(params, _still(), duration=0.5, noise_duration=0.2, **timing)
+    _, longer, _ = _run(params, _still(), duration=0.5, **timing)
     drawn = times <= 0.2 + 5e-3 + 1e-9
     np.testing.assert_array_equal(gyro[drawn], longer[drawn])
     assert np.all(np.isnan(gyro[times > 0.2 + 2 * 5e-3 + 1e-9]))

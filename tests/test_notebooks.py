@@ -37,6 +37,7 @@ def kernel_manager(spec_dir: Path) -> KernelManager:
     return KernelManager(kernel_name=KERNEL_NAME, kernel_spec_manager=specs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_notebook_runs_in_short_mode(path, tmp_path, monkeypatch):
     """All cells execute without an error, with the short-mode variable set

@@ -6,7 +6,6 @@ import pytest
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from zmpwalk.diagrams.humanoid_balance import BalanceOptions
-from zmpwalk.diagrams.humanoid_options import options_as_run
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 from zmpwalk.diagrams.options import OptionsError, load_options, options_text
 from zmpwalk.diagrams.planar_walk import PlanarWalkOptions
@@ -27,11 +26,9 @@ CHANGED = {
 def test_options_round_trip_through_yaml(schema):
     """dump -> load gives back every field (the dumps of both agree, nested
     Drake structs and floats such as the IMU's biases in radians included),
-    for the defaults, for changed fields and for the options as run."""
-    cases = [schema(), schema(**CHANGED[schema])]
-    if schema is not PlanarWalkOptions:
-        cases.append(options_as_run(cases[1], 0.005))
-    for options in cases:
+    for the defaults and for changed fields (the balance test's default
+    attitude bandwidth of None, the robot's own, included)."""
+    for options in [schema(), schema(**CHANGED[schema])]:
         text = yaml_dump_typed(options)
         loaded = yaml_load_typed(schema=schema, data=text)
         assert yaml_dump_typed(loaded) == text
@@ -56,7 +53,7 @@ def test_a_file_overrides_its_fields_only(tmp_path):
 @pytest.mark.parametrize(
     "text, needle",
     [
-        ("bogus: 1\n", "['bogus'] were unknown"),
+        ("bogus: 1\n", "field 'bogus': unknown field"),
         ("seed: [1\n", "expected ',' or ']'"),
         ("seed: abc\n", "invalid literal"),
     ],

@@ -285,7 +285,8 @@ def test_ankle_welds_measure_the_contact_zmp_standing():
         source.get_output_port(),
         plant.get_desired_state_input_port(robot.model_instance),
     )
-    _, zmp = AddFootWrenchZmp(builder, plant, robot)
+    # Ideal sensors, read and the ZMP sampled at every 1 ms plant step.
+    _, zmp = AddFootWrenchZmp(builder, plant, robot, period=1e-3, offset=0.0, seed=0)
     truth = AddContactZmp(builder, plant, [robot.sole[s] for s in ("right", "left")])
     simulator = Simulator(builder.Build())
     root = simulator.get_mutable_context()

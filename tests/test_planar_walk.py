@@ -41,6 +41,7 @@ COLUMNS = (
 )
 
 
+@pytest.mark.slow
 def test_stop_scenario_walks_and_stops(tmp_path):
     """shibuya-table4-stop through the CLI with the default servo (PD +
     DOB): all steps, no fall; over the walking window the F/T-measured ZMP
@@ -139,6 +140,7 @@ def table3_implicit_pd():
     return {planner: _walk_table3(planner, "pd") for planner in ("lpm", "lipm")}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "planner, servo, rms_bound",
     [
@@ -179,6 +181,7 @@ def test_table3_walks_track_the_plan(
     assert m["final_com_speed_mps"] < 1e-3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("servo, lipm_jump", [("pd-dob", 0.5), ("pd", 1.0)])
 def test_lpm_removes_the_simulated_acceleration_jump(
     table3, table3_implicit_pd, servo, lipm_jump
@@ -195,6 +198,7 @@ def test_lpm_removes_the_simulated_acceleration_jump(
     assert lipm >= 10 * lpm
 
 
+@pytest.mark.slow
 def test_dob_rejects_a_knee_disturbance(table3):
     """5 N m on the stance knee from the middle of the second single support
     of shibuya-table3-lpm (PD + DOB): no fall, all five steps, and over the
@@ -219,6 +223,7 @@ def test_dob_rejects_a_knee_disturbance(table3):
     assert abs(shift) < 0.01 * pd_alone
 
 
+@pytest.mark.slow
 def test_ft_zmp_is_the_contact_zmp_walking(table3):
     """While walking, the ankle welds' ZMP is the contact results' within
     0.5 mm RMS (0.13 measured) where both count the same feet (each foot
@@ -245,6 +250,7 @@ def test_lpm_removes_the_lipm_acceleration_jump():
     assert lpm.max_accel_jump < 1e-9
 
 
+@pytest.mark.slow
 def test_convolution_generator_walks_the_same_robot():
     """The pattern generators plug into the sagittal diagram: the online
     convolution walk of the stop scenario's steps completes, tracking its
@@ -283,6 +289,7 @@ def test_a_fall_is_detected_and_ends_the_run():
     assert q[base + 1] < FALL_HEIGHT or abs(q[base + 2]) > FALL_TILT
 
 
+@pytest.mark.slow
 def test_stop_on_the_implicit_pd_stands_within_5mm():
     """shibuya-table4-stop on Drake's implicit PD: the standing parts track
     the plan within 5 mm RMS (2.6 measured), the bound set before the

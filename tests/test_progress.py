@@ -96,15 +96,24 @@ def test_run_steps_prints_one_line_per_step(clock):
     assert stream.getvalue() == "[1/2] first ... 2.0 s\n[2/2] second ... 1 min 15 s\n"
 
 
-def test_run_with_progress_ends_its_line_and_stops_at_termination(capsys):
-    """The walk's progress: the simulated time reaches the end, the line ends
-    with a newline and the real-time factor; a monitor's termination stops
-    the run early."""
+def test_run_with_progress_ends_its_line_and_stops_at_termination(clock, capsys):
+    """The walk's progress: the simulated time reaches the end, the wall time
+    returned is the clock's time over the run (here 4 s of it per simulated
+    s), the line ends with a newline and the real-time factor; a monitor's
+    termination stops the run early."""
     simulator = Simulator(ConstantVectorSource([0.0]))
+    start = clock.now
+
+    def tick(context):
+        clock.now = start + 4.0 * context.get_time()
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(tick)
     simulated, wall = run_with_progress(simulator, 2.0, "test")
-    assert simulated == pytest.approx(2.0, abs=1e-12) and wall >= 0.0
+    assert simulated == pytest.approx(2.0, abs=1e-12)
+    assert wall == pytest.approx(8.0, abs=1e-9)
     out = capsys.readouterr().out
-    assert out.endswith("\n") and "test: 2.00 / 2.00 s simulated in" in out
+    assert out.endswith("test: 2.00 / 2.00 s simulated in 8.0 s (0.25x real time)\n")
 
     simulator = Simulator(ConstantVectorSource([0.0]))
     simulator.set_monitor(

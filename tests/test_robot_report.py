@@ -14,7 +14,7 @@ def test_report_gives_the_derived_figures():
     """The report of JVRC-1 states its mass, CoM height, ZMP loop and joint
     map with the figures DeriveRobotFigures derives."""
     figures = DeriveRobotFigures("jvrc1")
-    text = robot_report(figures)
+    text = robot_report(figures, period=0.005)
     assert f"{figures.mass:.2f} kg" in text
     assert f"{figures.com_height:.4f} m" in text
     assert "ZMP loop poles" in text and "frequency ratio" in text

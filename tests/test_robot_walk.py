@@ -14,6 +14,9 @@ from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions, simulate_humanoi
 from zmpwalk.models.robot_file import load_robot_file
 from zmpwalk.systems.planning.scenario import load_scenario
 
+# Both tests read one full walk (the module's fixture).
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def walk(tmp_path_factory):

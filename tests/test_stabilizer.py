@@ -4,20 +4,19 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from zmpwalk.diagrams.humanoid_balance import (
-    STANDING_ATTITUDE_BANDWIDTH,
-    BalanceOptions,
-    simulate_balance,
-)
+from zmpwalk.diagrams.humanoid_balance import BalanceOptions, simulate_balance
 from zmpwalk.models.humanoid import MakeKinematicHumanoid
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.systems.control.ankle_zmp_lqr import MakeAnkleZmpController
 from zmpwalk.systems.control.compliant_ankle import LinearizeCompliantAnkle
-from zmpwalk.systems.control.stabilizer import (
-    DesignDecoupledStabilizer,
+from zmpwalk.systems.control.stabilizer import DesignDecoupledStabilizer
+from zmpwalk.systems.control.stabilizer_params import (
+    STANDING_ATTITUDE_BANDWIDTH,
     StabilizerParams,
 )
+
+PERIOD = 0.005  # s, the walk's control period
 
 
 def _sampled_loop_radius(design, stiffness, weight):
@@ -61,7 +60,8 @@ def test_design_time_scales_and_stability():
     9's sqrt(l1 / l2). The sampled loop on the pendulum is stable in single
     support (stiffness K, full command), in double support (2 K, half the
     command on each ankle) and with the bushing 30 % softer or stiffer."""
-    design = DesignDecoupledStabilizer(StabilizerParams())
+    design = DesignDecoupledStabilizer(StabilizerParams(), period=PERIOD)
+    assert design.period == PERIOD
     assert np.all(np.abs(design.zmp_loop.closed_loop_poles) < 1.0)
     ratio = design.double_pendulum
     assert ratio.ratio > ratio.eq9_ratio
@@ -94,7 +94,7 @@ def test_double_pendulum_legs_reach_the_hip_axes(com_height):
         np.testing.assert_allclose(pendulum["l1"], l1, atol=1e-9)
     np.testing.assert_allclose(pendulum["l2"], 0.491, atol=1e-9)
     np.testing.assert_allclose(pendulum["m2"], 25.7, atol=1e-12)
-    design = DesignDecoupledStabilizer(figures=figures)
+    design = DesignDecoupledStabilizer(figures=figures, period=PERIOD)
     np.testing.assert_allclose(
         design.double_pendulum.eq9_ratio,
         np.sqrt(pendulum["l1"] / pendulum["l2"]),
@@ -119,6 +119,7 @@ def _balance(
     return simulate_balance(options)
 
 
+@pytest.mark.slow
 def test_static_attitude_test_meets_the_target():
     """Kaynov Fig. 8 (Sec. V): a 5 deg sinusoidal ankle pitch excitation,
     quasi-static at 0.1 Hz (the ZMP's dynamic term z_c w^2 / g is 3% of the
@@ -146,6 +147,7 @@ def test_static_attitude_test_meets_the_target():
     assert off["trunk_pitch_variation_deg"] > 4.0
 
 
+@pytest.mark.slow
 def test_zmp_loop_reduces_zmp_error_on_the_humanoid():
     """Signs on the real humanoid: after one period of a 3 deg hip pitch
     excitation (0.5 Hz) the ZMP settles (within 5 mm of its final value) in

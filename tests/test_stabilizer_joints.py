@@ -25,12 +25,13 @@ JOINTS = {
 N = len(JOINTS)
 
 
-def _corrections(foot_share="proportional", bandwidth=OMEGA_A):
+def _corrections(foot_share="proportional", attitude_control=True):
     system = StabilizerJointCorrections(
         joint_count=N,
         joints=JOINTS,
         period=PERIOD,
-        attitude_bandwidth=bandwidth,
+        attitude_control=attitude_control,
+        attitude_bandwidth=OMEGA_A,
         attitude_start_time=START,
         ankle_limit=ANKLE_LIMIT,
         hip_limit=HIP_LIMIT,
@@ -112,10 +113,10 @@ def test_hips_ramp_at_the_attitude_bandwidth_from_the_start_time():
     np.testing.assert_array_equal(saturated, np.tile([HIP_LIMIT, -HIP_LIMIT], (2, 1)))
 
 
-def test_no_attitude_bandwidth_leaves_the_hips_alone():
-    """With omega_a = 0 (the attitude loop off) the hips get no correction
-    whatever the trunk error."""
-    system, simulator = _corrections(bandwidth=0.0)
+def test_attitude_control_off_leaves_the_hips_alone():
+    """With the attitude loop switched off (its bandwidth still omega_a) the
+    hips get no correction whatever the trunk error."""
+    system, simulator = _corrections(attitude_control=False)
     out = _run(simulator, system, [0.0, 0.0], [0.5, 0.5], [0.05, 0.05], START + 1.0)
     np.testing.assert_array_equal(out, np.zeros(2 * N))
 

@@ -2,6 +2,7 @@
 verdict, and a run that falls or fails returning a row, never raising."""
 
 import json
+import re
 
 from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
 from zmpwalk.diagrams.options import options_text
@@ -22,7 +23,8 @@ def _walk_spec(**fields) -> RunSpec:
 
 def test_key_is_the_spec_and_only_the_spec():
     """The key depends on the options and the scenario, not on how the row
-    shows the parameters, and is 16 hex digits."""
+    shows the parameters, and is 16 lower-case hex digits, the same in
+    every process (a later study finds a run's folder by it)."""
     a = _walk_spec(seed=1)
     assert a.key == _walk_spec(seed=1).key
     assert a.key != _walk_spec(seed=2).key
@@ -30,7 +32,9 @@ def test_key_is_the_spec_and_only_the_spec():
     assert other_scenario.key != a.key
     shown = RunSpec(a.command, a.robot, a.scenario_text, a.options_text, (("s", 1),))
     assert shown.key == a.key
-    assert len(a.key) == 16 and int(a.key, 16) >= 0
+    assert re.fullmatch("[0-9a-f]{16}", a.key), a.key
+    pinned = RunSpec("walk", "humanoid", "name: x\n", "seed: 1\n")
+    assert pinned.key == "1233d7b1ba3d9a69"
 
 
 def test_survived_needs_every_planned_step():
@@ -67,5 +71,7 @@ def test_an_exception_is_an_error_outcome():
     options.frequency_hz = -1.0
     spec = RunSpec("balance", "humanoid", None, options_text(options))
     outcome = run_task(spec)
-    assert outcome.status.startswith("error: OptionsError: frequency_hz must be")
+    assert outcome.status.startswith(
+        "error: OptionsError: options: field 'frequency_hz': must be"
+    )
     assert (outcome.metrics, outcome.files) == ({}, {})

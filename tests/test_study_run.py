@@ -22,6 +22,9 @@ from zmpwalk.diagrams.studies.study_file import parse_study
 from zmpwalk.diagrams.studies.study_run import run_study
 from zmpwalk.diagrams.studies.study_table import RUN_FILE, RUNS
 
+# Every test here runs Dask clusters (the shared one or its own).
+pytestmark = pytest.mark.slow
+
 FAST_JOB = """
 job:
   command: balance
@@ -119,16 +122,17 @@ def test_rerun_reuses_every_finished_run(local_table, client):
 
 
 def test_failing_run_is_a_row(client, tmp_path):
-    """A run whose job raises (an unknown excitation, refused when the
-    diagram is built) is a row with its error status, beside the run that
-    succeeds; the study completes."""
+    """A run whose job raises (a plant step the 5 ms control period is no
+    multiple of, refused when the diagram is built) is a row with its error
+    status, beside the run that succeeds; the study completes."""
     text = FAST_JOB + (
-        "parameters:\n  cases:\n    good: {}\n    bad: {excite: wobble}\n"
+        "parameters:\n  cases:\n    good: {}\n"
+        "    bad: {plant.time_step: 0.002}\n"
     )
     result = run_study(parse_study(text, "s.yaml"), tmp_path, client=client, quiet=True)
     status = dict(zip(result.table["case"], result.table["status"]))
     assert status["good"] == "ok"
-    assert status["bad"].startswith("error: OptionsError: excite must be")
+    assert status["bad"].startswith("error: OptionsError: plant time_step 0.002")
     assert not result.table.set_index("case").loc["bad", "survived"]
 
 

@@ -17,8 +17,18 @@ from zmpwalk.systems.planning.scenario import load_scenario
 def test_entry_points_are_the_library_objects():
     """Every name of zmpwalk.__all__ resolves, to the object of the module
     that defines it; __version__ is the installed distribution's."""
+    diagrams = importlib.import_module("zmpwalk.diagrams")
     for name in zmpwalk.__all__:
-        assert getattr(zmpwalk, name) is not None, name
+        if name == "__version__":
+            continue
+        module = (
+            "zmpwalk.systems.planning.scenario"
+            if name == "load_scenario"
+            else f"zmpwalk.diagrams.{diagrams._MODULES[name]}"
+        )
+        defined = getattr(importlib.import_module(module), name)
+        assert getattr(zmpwalk, name) is defined, name
+        assert defined.__module__ == module, name
     assert zmpwalk.load_scenario is load_scenario
     assert zmpwalk.simulate_humanoid_walk is simulate_humanoid_walk
     assert zmpwalk.WalkResult is WalkResult

@@ -5,9 +5,10 @@ options in ``flags.py``)."""
 from pathlib import Path
 
 from zmpwalk.diagrams.cli.flags import (
+    PLANAR,
     balance_options,
     default_folder,
-    reject_options_of_the_other_robot,
+    robot_kind,
     walk_options,
     walk_scenario,
 )
@@ -116,13 +117,12 @@ def _live_meshcat(args):
 
 
 def walk(args) -> int:
-    reject_options_of_the_other_robot(args)
     scenario = walk_scenario(args)
     options, _ = walk_options(args)
     out = _out_dir(args)
     meshcat = _live_meshcat(args)
     with Painter() as painter:
-        if args.robot == "planar10":
+        if robot_kind(args) == PLANAR:
             from zmpwalk.diagrams.planar_walk import simulate_planar_walk
 
             result = simulate_planar_walk(scenario, options, meshcat)

@@ -4,7 +4,16 @@ flags the subcommands share (the parser is ``main.py``)."""
 import argparse
 import textwrap
 
-from zmpwalk.diagrams.cli.flags import com_offset, non_negative, push
+from zmpwalk.diagrams.cli.flags import (
+    HUMANOID,
+    PLANAR,
+    com_offset,
+    non_negative,
+    on_off,
+    option_flag,
+    push,
+    setting,
+)
 from zmpwalk.systems.planning.scenario import builtin_scenarios
 
 HELP_WIDTH = 78  # characters of a wrapped list line
@@ -32,8 +41,8 @@ MESHCAT_HELP = (
 )
 OPTIONS_HELP = (
     "a YAML file of the job's options (such as the options.yaml a run "
-    "writes); the flags given override it, and the results folder's name "
-    "ends in options-STEM"
+    "writes); the flags and --set given override it, and the results "
+    "folder's name ends in options-STEM"
 )
 EXIT_STATUS = (
     "exit status: 0 success, 2 bad input (one line on stderr, no traceback), "
@@ -111,87 +120,179 @@ def method_list(methods) -> str:
     return help_list("methods", {m: METHOD_HELP[m] for m in methods})
 
 
-def add_humanoid_flags(
-    parser, defaults, prefix: str, zmp="", attitude="", payload_prefix=None
-):
-    """The humanoid's switches, model error and noise flags (shared by walk
-    and balance), their defaults those of ``defaults`` (HumanoidLoopOptions);
-    ``prefix`` starts each help text (``payload_prefix`` the payload's, if
-    given), ``zmp`` and ``attitude`` end the loops' switches."""
-    for flag, text in (
-        ("--no-stabilizer", "run without Kaynov's stabilizer"),
-        ("--no-zmp-control", "the stabilizer without its ankle ZMP loop" + zmp),
+SET_HELP = (
+    "set any option by its path, as study files name them "
+    "(stabilizer_params.zmp_weight=7, plant.time_step=0.0005, pushes[0].fx=80"
+    "; a walk's scenario too: scenario.stride=0.25); VALUE is read as YAML; "
+    "repeatable, applied left to right over the defaults, --options FILE and "
+    "the flags"
+)
+
+
+def add_options_and_set(parser):
+    """--options FILE and --set PATH=VALUE, the layers under and over the
+    flags (``flags.job_options``)."""
+    parser.add_argument("--options", metavar="FILE", help=OPTIONS_HELP)
+    parser.add_argument(
+        "--set",
+        type=setting,
+        action="append",
+        metavar="PATH=VALUE",
+        help=SET_HELP,
+    )
+
+
+def add_humanoid_switches(parser, group, zmp="", attitude=""):
+    """The stabilizer's switches; ``zmp`` and ``attitude`` end the loops'
+    help texts."""
+    for flag, dest, text in (
+        ("--no-stabilizer", "stabilizer", "run without Kaynov's stabilizer"),
+        (
+            "--no-zmp-control",
+            "zmp_control",
+            "the stabilizer without its ankle ZMP loop" + zmp,
+        ),
         (
             "--no-attitude-control",
+            "attitude_control",
             "the stabilizer without its hip attitude loop" + attitude,
         ),
     ):
-        parser.add_argument(flag, action="store_true", help=prefix + text)
+        option_flag(
+            parser,
+            group,
+            {HUMANOID},
+            flag,
+            dest=dest,
+            action="store_const",
+            const=False,
+            help=text,
+        )
+
+
+def add_humanoid_model_flags(parser, group, defaults):
+    """The humanoid's model error (before the payload) and the payload,
+    which planar10 shares; their defaults are ``defaults``'
+    (HumanoidLoopOptions)."""
     dx, dy = defaults.com_offset
-    parser.add_argument(
+    option_flag(
+        parser,
+        group,
+        {HUMANOID},
         "--com-offset",
+        dest="com_offset",
         type=com_offset,
         metavar="DX,DY",
-        help=f"{prefix}error of the trunk CoM that the pattern does not "
-        f"know (m), default {dx:g},{dy:g}",
+        help=f"error of the trunk CoM that the pattern does not know (m), "
+        f"default {dx:g},{dy:g}",
     )
-    parser.add_argument(
+
+
+def add_payload_flag(parser, group, kinds, defaults):
+    option_flag(
+        parser,
+        group,
+        kinds,
         "--payload",
+        dest="payload",
         type=non_negative,
         metavar="KG",
-        help=f"{prefix if payload_prefix is None else payload_prefix}an "
-        "unmodelled point mass at the trunk CoM (kg), default "
+        help="an unmodelled point mass at the trunk CoM (kg), default "
         f"{defaults.payload:g}",
     )
-    parser.add_argument(
+
+
+def add_humanoid_noise_flags(parser, group, defaults):
+    """The pushes, the sensor noise and its seed."""
+    option_flag(
+        parser,
+        group,
+        {HUMANOID},
         "--push",
+        dest="pushes",
         type=push,
         action="append",
         metavar="T,FX,FY[,DURATION]",
-        help=f"{prefix}a horizontal push on the trunk at its CoM: FX, FY N in "
+        help="a horizontal push on the trunk at its CoM: FX, FY N in "
         "the world frame from T s on, for DURATION s (default 0.1); "
         "repeatable. metrics.json gives its impulse (push_impulse_Ns) and "
         "where in the gait it lands (push_phase, push_step, push_gait_phase)",
     )
-    parser.add_argument(
+    option_flag(
+        parser,
+        group,
+        {HUMANOID},
         "--sensor-noise",
-        choices=("on", "off"),
-        help=f"{prefix}F/T and IMU noise and gyro bias, default "
+        dest="sensor_noise",
+        type=on_off,
+        metavar="{on,off}",
+        help="F/T and IMU noise and gyro bias, default "
         + ("on" if defaults.sensor_noise else "off"),
     )
-    parser.add_argument(
+    option_flag(
+        parser,
+        group,
+        {HUMANOID},
         "--seed",
+        dest="seed",
         type=int,
         metavar="N",
-        help=f"{prefix}noise seed, default {defaults.seed}",
+        help=f"noise seed, default {defaults.seed}",
     )
 
 
-def add_planar_flags(parser):
-    """planar10's joint servo and its disturbances (walk only)."""
+def add_planar_flags(parser, group):
+    """planar10's planner, joint servo and disturbance (walk only)."""
     from zmpwalk.diagrams.planar_walk import NOMINAL_INERTIAS, PlanarWalkOptions
     from zmpwalk.systems.control.joint_servo import SERVO_KINDS
+    from zmpwalk.systems.pattern.sagittal_planner import PLANNERS
 
     defaults = PlanarWalkOptions()
-    parser.add_argument(
+    option_flag(
+        parser,
+        group,
+        {PLANAR},
+        "--planner",
+        dest="planner",
+        choices=PLANNERS,
+        metavar="PLANNER",
+        help=f"its planner (listed above), default {defaults.planner}",
+    )
+    option_flag(
+        parser,
+        group,
+        {PLANAR},
         "--servo",
+        dest="servo",
         choices=SERVO_KINDS,
-        help="planar10 only: the joint servo, pd-dob Shibuya's PD + disturbance "
+        help="the joint servo, pd-dob Shibuya's PD + disturbance "
         "observer (Table II) on the geared joints, pd-no-dob the same PD "
         "without the observer, pd Drake's implicit PD with Table II's numbers "
         f"as torque gains; default {defaults.servo}",
     )
-    parser.add_argument(
+    option_flag(
+        parser,
+        group,
+        {PLANAR},
         "--nominal-inertia",
+        dest="nominal_inertia",
         choices=NOMINAL_INERTIAS,
-        help="planar10 only, pd-dob and pd-no-dob: the servo's nominal inertia, "
+        help="pd-dob and pd-no-dob: the servo's nominal inertia, "
         "constant per joint (centred on the walk's range) or the mass-matrix "
         f"diagonal at every step; default {defaults.nominal_inertia}",
     )
-    parser.add_argument(
+    return defaults
+
+
+def add_knee_disturbance_flag(parser, group):
+    option_flag(
+        parser,
+        group,
+        {PLANAR},
         "--knee-disturbance",
+        dest="knee_disturbance.torque",
         type=float,
         metavar="NM",
-        help="planar10 only: a torque step (N m) on the stance knee from the "
+        help="a torque step (N m) on the stance knee from the "
         "middle of the second single support on; default 0",
     )

@@ -1,5 +1,6 @@
-"""The ``zmpwalk`` command line: its parser, help and exit statuses (what
-each command runs is in ``commands.py``)."""
+"""The ``zmpwalk`` command line: its parser and exit statuses (the walk's
+and the balance test's parsers are in ``walk_parsers.py``, the help texts in
+``help.py``, what each command runs in ``commands.py``)."""
 
 import argparse
 import atexit
@@ -17,26 +18,18 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import zmpwalk
 from zmpwalk.diagrams.cli import commands
 from zmpwalk.diagrams.cli.commands import EXIT_BAD_INPUT
-from zmpwalk.diagrams.cli.flags import (
-    DEFAULT_SCENARIOS,
-    BadInput,
-    positive,
-)
+from zmpwalk.diagrams.cli.flags import BadInput, positive
 from zmpwalk.diagrams.cli.help import (
     EXIT_STATUS,
-    MESHCAT_HELP,
-    OPTIONS_HELP,
     OUTPUT,
-    ROBOT_HELP,
     ROBOTS,
     HelpFormatter,
-    add_humanoid_flags,
     add_output,
-    add_planar_flags,
     help_list,
     method_list,
     scenarios_text,
 )
+from zmpwalk.diagrams.cli.walk_parsers import add_balance_command, add_walk_command
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.diagrams.results.folders import ResultsFolderError
 from zmpwalk.models.robot_file import RobotFileError
@@ -116,139 +109,6 @@ def _add_pattern_commands(subcommands, methods, default_preview):
         "compare-SCENARIO[-OPTIONS]",
         "compare-kim-three-steps",
         "compare.csv (one row per method), compare.png",
-    )
-
-
-def _add_walk_command(subcommands, methods):
-    from zmpwalk.diagrams.humanoid_walk import HumanoidWalkOptions
-    from zmpwalk.systems.pattern.sagittal_planner import PLANNERS
-
-    planners = {
-        "lpm": "Shibuya's LIPM single support + Linear Pendulum Mode double support",
-        "lipm": "Shibuya's LIPM throughout",
-        "METHOD": "any pattern generator (methods)",
-    }
-    walk = subcommands.add_parser(
-        "walk",
-        help="simulate a robot walking a scenario",
-        description="Simulates a robot walking a scenario in Drake and "
-        "measures how well its ZMP follows the reference. A fall ends the run "
-        f"(exit status 3).\n\n{help_list('robots', ROBOTS)}\n\n"
-        f"{help_list('planar10 planners', planners)}\n\n{method_list(methods)}",
-    )
-    walk.add_argument(
-        "scenario",
-        nargs="?",
-        metavar="SCENARIO",
-        help=scenarios_text(None)
-        + "; default "
-        + ", ".join(f"{s} for {r}" for r, s in DEFAULT_SCENARIOS.items()),
-    )
-    walk.add_argument("--robot", default="humanoid", metavar="ROBOT", help=ROBOT_HELP)
-    walk.add_argument(
-        "--planner",
-        choices=PLANNERS,
-        metavar="PLANNER",
-        help="planar10 only: its planner (listed above), default lpm",
-    )
-    walk.add_argument(
-        "--generator",
-        choices=methods,
-        metavar="METHOD",
-        help="humanoid only: the CoM pattern generator (listed above), default "
-        "convolution-exact",
-    )
-    add_humanoid_flags(
-        walk, HumanoidWalkOptions(), "humanoid only: ", payload_prefix=""
-    )
-    add_planar_flags(walk)
-    walk.add_argument("--options", metavar="FILE", help=OPTIONS_HELP)
-    walk.add_argument("--meshcat", action="store_true", help=MESHCAT_HELP)
-    add_output(
-        walk,
-        commands.walk,
-        "walk-ROBOT-SCENARIO[-OPTIONS]",
-        "walk-humanoid-kaynov-ten-steps",
-        "log.csv (one row per 5 ms control period), metrics.json, walk.png, "
-        "replay.html (a self-contained Meshcat replay), options.yaml (the "
-        "options it ran with)",
-    )
-
-
-def _add_balance_command(subcommands):
-    from zmpwalk.diagrams.humanoid_balance import BalanceOptions
-
-    defaults = BalanceOptions()
-    hold = defaults.cycles / defaults.frequency_hz
-    tests = {
-        "ankle": "a sinusoid drives both ankle pitch references, with the "
-        "attitude loop: Kaynov's attitude test (Fig. 8)",
-        "hip": "a sinusoid drives both hip pitch references, with the ZMP "
-        "loop: Kaynov's ZMP test (Fig. 9)",
-        "zmp-step": "the reference ZMP steps forward by --amplitude-m and "
-        f"holds for {hold:g} s (the options' cycles / frequency_hz), the "
-        "posture unchanged, with the ZMP loop: it must move the ZMP there",
-    }
-    balance = subcommands.add_parser(
-        "balance",
-        help="Kaynov's static tests on the humanoid: excite the ankle or the "
-        "hip, or step the reference ZMP",
-        description="Kaynov's static tests (Figs. 7-9): the humanoid stands in "
-        "its walking posture (the built-in humanoid: half-sitting, its CoM at "
-        "0.814 m), without model error by default, "
-        f"while one of these runs.\n\n{help_list('tests (--excite)', tests)}\n\n"
-        "A sinusoid runs for two periods. Each test runs the loop it "
-        "exercises (--no-zmp-control and --no-attitude-control turn them "
-        "off). A fall ends the run (exit status 3).",
-    )
-    balance.add_argument(
-        "--robot",
-        default="humanoid",
-        metavar="ROBOT",
-        help="humanoid, jvrc1 or a robot file's path; default humanoid",
-    )
-    balance.add_argument(
-        "--excite",
-        choices=tuple(tests),
-        help="required (unless --options gives it): the test, listed above",
-    )
-    for flag, unit, text in (
-        ("--amplitude-deg", "DEG", "amplitude of the sinusoid (deg), e.g. 5"),
-        ("--frequency-hz", "HZ", "frequency of the sinusoid (Hz), e.g. 0.1"),
-    ):
-        balance.add_argument(
-            flag,
-            type=positive,
-            metavar=unit,
-            help=f"ankle and hip only, and required (unless --options gives "
-            f"it): {text}",
-        )
-    balance.add_argument(
-        "--amplitude-m",
-        type=positive,
-        metavar="M",
-        help="zmp-step only: the forward step of the reference ZMP (m), less "
-        f"than the sole's toe; default {defaults.amplitude_m:g}",
-    )
-    add_humanoid_flags(
-        balance,
-        defaults,
-        "",
-        " (on by default for hip and zmp-step)",
-        " (on by default for ankle)",
-    )
-    balance.add_argument("--options", metavar="FILE", help=OPTIONS_HELP)
-    balance.add_argument("--meshcat", action="store_true", help=MESHCAT_HELP)
-    add_output(
-        balance,
-        commands.balance,
-        "balance-EXCITE-amplitude-deg-DEG-frequency-hz-HZ[-OPTIONS] or "
-        "balance-zmp-step-amplitude-m-M[-OPTIONS]",
-        "balance-ankle-amplitude-deg-5-frequency-hz-0.1",
-        "log.csv (one row per 5 ms: the reference and measured ZMP, the "
-        "trunk attitude, the corrections...), metrics.json (the zmp-step "
-        "test adds zmp_step_settle_time_s and zmp_step_undershoot_m), "
-        "balance.png, replay.html, options.yaml",
     )
 
 
@@ -375,8 +235,8 @@ def make_parser() -> argparse.ArgumentParser:
         title="commands (zmpwalk COMMAND --help for each)",
     )
     _add_pattern_commands(subcommands, METHODS, DEFAULT_PREVIEW_S)
-    _add_walk_command(subcommands, METHODS)
-    _add_balance_command(subcommands)
+    add_walk_command(subcommands, METHODS)
+    add_balance_command(subcommands)
     _add_bench_command(subcommands)
     _add_robot_commands(subcommands)
     _add_study_command(subcommands)

@@ -4,19 +4,26 @@ posture with the sole rectangles and the CoM."""
 
 import numpy as np
 
+from zmpwalk.diagrams.options import DEFAULT_SCENARIOS
 from zmpwalk.models.humanoid import MakeKinematicHumanoid
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import DeriveRobotFigures, RobotFigures
 from zmpwalk.models.robot_file import LEG_ROLES, SIDES, load_robot_file
-from zmpwalk.systems.control.stabilizer import (
-    DesignDecoupledStabilizer,
-    StabilizerParams,
-)
+from zmpwalk.systems.control.stabilizer import DesignDecoupledStabilizer
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
+from zmpwalk.systems.planning.scenario import load_scenario
 
 
-def robot_report(figures: RobotFigures, params=None) -> str:
+def walk_period() -> float:
+    """s, the control period of the humanoids' default walk: its
+    scenario's ``dt`` (``options.DEFAULT_SCENARIOS``)."""
+    return load_scenario(DEFAULT_SCENARIOS["humanoid"]).dt
+
+
+def robot_report(figures: RobotFigures, params=None, *, period) -> str:
     """The report's text: mass, CoM height, sole, pendulum figures, the ZMP
-    loop's poles, the frequency ratio and the joint map."""
+    loop's poles (designed with ``params``, StabilizerParams() if None, at
+    the control ``period``, s), the frequency ratio and the joint map."""
     f = figures
     lines = [
         f"robot {f.name}",
@@ -40,7 +47,9 @@ def robot_report(figures: RobotFigures, params=None) -> str:
     if f.pendulum is None:
         lines.append("  ankle compliance     none: no ZMP loop")
     else:
-        design = DesignDecoupledStabilizer(params or StabilizerParams(), f)
+        design = DesignDecoupledStabilizer(
+            params or StabilizerParams(), f, period=period
+        )
         for plane, pendulum in f.pendulum.items():
             lines.append(
                 f"  {plane:<5} pendulum       m {pendulum.mass:.2f} kg, l "
@@ -117,7 +126,9 @@ def robot_figure(robot, figures: RobotFigures):
 
 
 def design_report(robot):
-    """(text, figure) of ``robot`` (RobotFile, built-in name or path)."""
+    """(text, figure) of ``robot`` (RobotFile, built-in name or path), its
+    stabilizer designed for the default walk (``walk_period``)."""
     robot = load_robot_file(robot)
     figures = DeriveRobotFigures(robot)
-    return robot_report(figures), robot_figure(robot, figures)
+    text = robot_report(figures, period=walk_period())
+    return text, robot_figure(robot, figures)

@@ -13,7 +13,6 @@ its type).
 import dataclasses
 import itertools
 import math
-import re
 from pathlib import Path
 
 import numpy as np
@@ -21,7 +20,14 @@ from pydrake.common import RandomGenerator
 from pydrake.common.schema import Sample
 from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
 
-from zmpwalk.diagrams.options import DEFAULT_SCENARIOS, options_text
+from zmpwalk.diagrams.option_paths import (
+    SCENARIO_PREFIX,
+    field_names,
+    parse_path,
+    path_problem,
+    set_in_yaml,
+)
+from zmpwalk.diagrams.options import DEFAULT_SCENARIOS, check_options, options_text
 from zmpwalk.diagrams.studies.study_file import Range, Study, StudyError
 from zmpwalk.diagrams.studies.study_jobs import RunSpec, options_class
 from zmpwalk.systems.planning.scenario import (
@@ -31,51 +37,7 @@ from zmpwalk.systems.planning.scenario import (
     resolve_scenario_path,
 )
 
-_PATH = re.compile(r"^[A-Za-z_]\w*(\[\d+\])*(\.[A-Za-z_]\w*(\[\d+\])*)*$")
-SCENARIO_PREFIX = "scenario."
 CASE = "case"  # the column of the cases' labels
-
-
-def parse_path(path: str) -> list:
-    """``pushes[0].fx`` -> ["pushes", 0, "fx"]; None if malformed."""
-    if not _PATH.match(path):
-        return None
-    return [
-        int(p[1:-1]) if p[0] == "[" else p for p in re.findall(r"\w+|\[\d+\]", path)
-    ]
-
-
-def _fields(obj) -> list[str] | None:
-    if dataclasses.is_dataclass(obj):
-        return [f.name for f in dataclasses.fields(obj)]
-    if hasattr(type(obj), "__fields__"):  # a Drake config struct
-        return [f.name for f in type(obj).__fields__]
-    return None
-
-
-def _check_path(obj, parts) -> str | None:
-    """Why ``parts`` is no scalar of the typed ``obj``, or None."""
-    for part in parts:
-        if isinstance(part, int):
-            if not isinstance(obj, list) or part >= len(obj):
-                return f"has no element {part} (give the job's options one)"
-            obj = obj[part]
-            continue
-        fields = _fields(obj)
-        if fields is None or part not in fields:
-            return "unknown parameter"
-        obj = getattr(obj, part)
-    if obj is not None and _fields(obj) is not None or isinstance(obj, (list, dict)):
-        return "is not a number, a switch or a name (name one of its fields)"
-    return None
-
-
-def _set(raw, parts, value):
-    for part in parts[:-1]:
-        if isinstance(raw, dict) and raw.get(part) is None:
-            raw[part] = {}
-        raw = raw[part]
-    raw[parts[-1]] = value
 
 
 def range_values(r: Range, where: str) -> list:
@@ -183,7 +145,7 @@ class StudyPoints:
             if parts[1] not in names:
                 raise StudyError(f"{where}: '{path}': unknown scenario field")
             return
-        reason = _check_path(self.study.job.options, parts)
+        reason = path_problem(self.study.job.options, parts)
         if reason:
             raise StudyError(f"{where}: '{path}': {reason}")
 
@@ -194,7 +156,7 @@ class StudyPoints:
             and sample.noise_seeds
             and "seed" not in self.axes
             and "seed" not in sample.distributions
-            and "seed" in (_fields(self.study.job.options) or [])
+            and "seed" in (field_names(self.study.job.options) or [])
         )
 
     def _draws(self) -> list[dict]:
@@ -242,9 +204,9 @@ class StudyPoints:
         values = {**self.values(point), **extra}
         for path, value in values.items():
             if path.startswith(SCENARIO_PREFIX):
-                _set(scenario, parse_path(path)[1:], value)
+                set_in_yaml(scenario, parse_path(path)[1:], value)
             else:
-                _set(options, parse_path(path), value)
+                set_in_yaml(options, parse_path(path), value)
         where = f"{self.study.source}: parameters {values}"
         try:
             typed = yaml_load_typed(schema=self._options_class, data=yaml_dump(options))
@@ -255,6 +217,7 @@ class StudyPoints:
             raise StudyError(f"{where}: {e}") from None
         except Exception as e:  # Drake's typed loader raises RuntimeError.
             raise StudyError(f"{where}: {' '.join(str(e).split())}") from None
+        check_options(typed, where, StudyError)
         job = self.study.job
         label = {CASE: point[CASE]} if CASE in point else {}
         shown = {**self.values(point), **label, **extra}

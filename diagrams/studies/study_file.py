@@ -16,15 +16,15 @@ them (``payload``, ``stabilizer_params.measurement_noise``,
 import dataclasses
 import functools
 import math
-import typing
 from pathlib import Path
 
 from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscrete
-from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.diagrams.studies.study_jobs import JOBS, options_class, study_defaults
 from zmpwalk.systems.planning.scenario import resolve_builtin_path
+from zmpwalk.yaml_file import check_values, load_typed, one_line, read_text
 
 STUDY_DIR = Path(__file__).resolve().parent  # the built-in study files
 Scalar = float | int | bool | str
@@ -172,11 +172,7 @@ def load_study(path) -> Study:
         StudyError: naming the file and the field.
     """
     path = resolve_study_path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise StudyError(f"{path}: cannot read: {e.strerror}") from None
-    return parse_study(text, str(path), name=path.stem)
+    return parse_study(read_text(path, StudyError), str(path), name=path.stem)
 
 
 def parse_study(text: str, source: str = "<string>", name: str = "study") -> Study:
@@ -185,7 +181,7 @@ def parse_study(text: str, source: str = "<string>", name: str = "study") -> Stu
     try:
         raw = yaml_load(data=text) or {}
     except Exception as e:  # Drake's YAML parser raises RuntimeError.
-        raise StudyError(f"{source}: not valid YAML: {_one_line(e)}") from None
+        raise StudyError(f"{source}: not valid YAML: {one_line(e)}") from None
     if not isinstance(raw, dict):
         raise StudyError(f"{source}: expected a mapping of fields at the top level")
     job = raw.get("job") or {}
@@ -197,12 +193,7 @@ def parse_study(text: str, source: str = "<string>", name: str = "study") -> Stu
             f"{source}: field '{field}': no job '{command}' on '{robot}' "
             f"(known: {known})"
         )
-    schema = typed_study_schema(command, robot)
-    try:
-        study = yaml_load_typed(schema=schema, data=text, defaults=schema())
-    except Exception as e:  # Drake's typed loader raises RuntimeError.
-        _locate_error(schema, raw, "", source)
-        raise StudyError(f"{source}: {_one_line(e)}") from None
+    study = load_typed(typed_study_schema(command, robot), text, source, StudyError)
     study.source = source
     study.name = study.name or name
     _check(study, source)
@@ -241,41 +232,6 @@ def typed_study_schema(command: str, robot: str):
     )
 
 
-def _locate_error(schema, raw: dict, prefix: str, source: str) -> None:
-    """Raises a StudyError naming the deepest field of ``raw`` that
-    ``schema`` (a dataclass) refuses."""
-    fields = {f.name: f for f in dataclasses.fields(schema)}
-    for key, value in raw.items():
-        where = f"{prefix}{key}"
-        if key not in fields:
-            raise StudyError(f"{source}: field '{where}': unknown field")
-        try:
-            yaml_load_typed(
-                schema=schema, data=yaml_dump({key: value}), defaults=schema()
-            )
-        except Exception as e:
-            sub = _dataclass_of(fields[key].type)
-            if sub is not None and isinstance(value, dict):
-                _locate_error(sub, value, where + ".", source)
-            if typing.get_origin(fields[key].type) is dict and len(value) > 1:
-                for name, item in value.items():  # name the entry
-                    _locate_error(schema, {key: {name: item}}, prefix, source)
-            if typing.get_origin(fields[key].type) is dict and len(value) == 1:
-                where += "." + next(iter(value))
-            raise StudyError(f"{source}: field '{where}': {_one_line(e)}") from None
-
-
-def _dataclass_of(annotation):
-    for t in (annotation, *typing.get_args(annotation)):
-        if dataclasses.is_dataclass(t):
-            return t
-    return None
-
-
-def _one_line(error: Exception) -> str:
-    return " ".join(str(error).split())
-
-
 def _check(study: Study, source: str) -> None:
     def fail(field, reason):
         raise StudyError(f"{source}: field '{field}': {reason}")
@@ -283,6 +239,7 @@ def _check(study: Study, source: str) -> None:
     job = study.job
     if job.command == "balance" and job.scenario:
         fail("job.scenario", "balance takes no scenario")
+    check_values(job.options, source, StudyError, "job.options.")
     sample = study.parameters.random
     if sample is not None and sample.count < 0:
         fail("parameters.random.count", f"must not be negative, got {sample.count}")

@@ -51,11 +51,15 @@ from zmpwalk.systems.control.stabilizer import (
     DecoupledStabilizer,
     DesignDecoupledStabilizer,
     StabilizerDesign,
-    StabilizerParams,
 )
 from zmpwalk.systems.control.stabilizer_joints import (
     FOOT_SHARES,
     StabilizerJointCorrections,
+)
+from zmpwalk.systems.control.stabilizer_params import (
+    STANDING_ATTITUDE_BANDWIDTH,
+    StabilizerParams,
+    resolved_stabilizer_params,
 )
 from zmpwalk.systems.control.time_scale import (
     DoublePendulumFrequencyRatio,
@@ -78,6 +82,7 @@ __all__ = [
     "ZmpReferenceStep",
     "zmp_step_figures",
     "FOOT_SHARES",
+    "STANDING_ATTITUDE_BANDWIDTH",
     "StabilizerJointCorrections",
     "DEFAULT_SERVO",
     "SERVO_KINDS",
@@ -111,5 +116,6 @@ __all__ = [
     "pd_dob_routh_bound",
     "pd_dob_stable_band",
     "pd_loop_matrix",
+    "resolved_stabilizer_params",
     "spectral_radius",
 ]

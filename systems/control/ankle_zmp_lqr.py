@@ -50,6 +50,7 @@ from zmpwalk.systems.control.numerics import (
     expm,
     golden_section_maximum,
 )
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 
 # The loop's figures (``ZmpLoopFigures``): |S| this slow stands for its DC
 # value (S(0) = 0 exactly with the offset estimate; what is left at a finite
@@ -137,14 +138,7 @@ def _zmp_lqr(Ad, Bd, C, zmp_weight, command_weight, lean_weight):
 
 
 def DesignAnkleZmpLoop(
-    linearization,
-    time_period,
-    zmp_weight=100.0,
-    command_weight=1e-3,
-    reference_lean_weight=100.0,
-    process_noise=(1e-6, 1e-5),
-    disturbance_noise=3e-8,
-    measurement_noise=1e-6,
+    linearization, time_period, params: StabilizerParams | None = None
 ) -> AnkleZmpLoopDesign:
     """Designs the loop on Drake's linearization of the compliant ankle.
 
@@ -152,29 +146,32 @@ def DesignAnkleZmpLoop(
         linearization: the continuous LinearSystem of
             ``compliant_ankle.LinearizeCompliantAnkle`` (input u, output ZMP).
         time_period: T (s).
-        zmp_weight: q_z (1/m^2) on the ZMP error.
-        command_weight: r (1/rad^2) on the command.
-        reference_lean_weight: q_theta (1/rad^2) added in the reference
-            model's LQR, which sets how fast a reference change is followed.
-        process_noise: per-sample variances of theta (rad^2) and theta'
-            ((rad/s)^2) in the Kalman predictor.
-        disturbance_noise: per-sample variance (m^2) of the ZMP offset's
-            random walk: larger is a faster, noisier offset estimate.
-        measurement_noise: variance (m^2) of the measured ZMP.
+        params: StabilizerParams (StabilizerParams() if None); the loop uses
+            its weights: ``zmp_weight`` q_z on the ZMP error,
+            ``command_weight`` r on the command, ``reference_lean_weight``
+            q_theta added in the reference model's LQR (how fast a
+            reference change is followed), and its Kalman predictor's
+            variances: ``process_noise`` of theta and theta' per sample,
+            ``disturbance_noise`` of the ZMP offset's random walk (larger is
+            a faster, noisier offset estimate), ``measurement_noise`` of the
+            measured ZMP.
     """
+    p = params or StabilizerParams()
     Ad, Bd, C = _plant_as_run(linearization, time_period)
     n = len(Ad)
-    feedback = _zmp_lqr(Ad, Bd, C, zmp_weight, command_weight, 0.0)
-    reference = _zmp_lqr(Ad, Bd, C, zmp_weight, command_weight, reference_lean_weight)
+    feedback = _zmp_lqr(Ad, Bd, C, p.zmp_weight, p.command_weight, 0.0)
+    reference = _zmp_lqr(
+        Ad, Bd, C, p.zmp_weight, p.command_weight, p.reference_lean_weight
+    )
     # The equilibrium with y = 1: (Ad - I) x + Bd u = 0, C x = 1.
     balance = np.block([[Ad - np.eye(n), Bd], [C, np.zeros((1, 1))]])
     target = np.linalg.solve(balance, np.r_[np.zeros(n), 1.0])
     # The estimator's model: [x_a, d] with d constant, y = C x_a + d. By
     # duality a discrete LQR on (A^T, C^T) gives the predictor gain L^T.
     Az, Cz = block_diag(Ad, [[1.0]]), np.hstack([C, [[1.0]]])
-    W = np.diag([*process_noise, _REGULARIZATION, disturbance_noise])
+    W = np.diag([*p.process_noise, _REGULARIZATION, p.disturbance_noise])
     estimator_t, _ = DiscreteTimeLinearQuadraticRegulator(
-        Az.T, Cz.T, W, np.array([[measurement_noise]])
+        Az.T, Cz.T, W, np.array([[p.measurement_noise]])
     )
     return AnkleZmpLoopDesign(
         time_period=time_period,

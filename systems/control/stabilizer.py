@@ -44,53 +44,11 @@ from zmpwalk.systems.control.ankle_zmp_lqr import (
 )
 from zmpwalk.systems.control.compliant_ankle import LinearizeCompliantAnkle
 from zmpwalk.systems.control.stabilizer_joints import StabilizerJointCorrections
+from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.control.time_scale import (
     DoublePendulumFrequencyRatio,
     FrequencyRatio,
 )
-
-
-@dataclasses.dataclass
-class StabilizerParams:
-    """Args:
-    period: s, control period of both loops.
-    zmp_control: bool, the ankle ZMP loop is on.
-    attitude_control: bool, the hip attitude loop is on.
-    zmp_weight: 1/m^2, LQR weight on the ZMP error.
-    command_weight: 1/rad^2, LQR weight on the ankle command.
-    reference_lean_weight: 1/rad^2, the reference model's extra weight on
-        the lean (how fast a reference change is followed).
-    process_noise: [rad^2, (rad/s)^2] per sample, Kalman weights of the lean.
-    disturbance_noise: m^2 per sample, random walk of the ZMP offset.
-    measurement_noise: m^2, ZMP measurement variance.
-    attitude_bandwidth: rad/s, omega_a of eq. 18 read as a rate law.
-    attitude_start_time: s, the attitude loop waits for the IMU's static
-        alignment (AttitudeEstimatorParams.alignment_time).
-    ankle_limit: rad, each ankle command saturates here.
-    hip_limit: rad, each hip correction saturates here.
-    foot_share: how the feet share the ankle command
-        (``stabilizer_joints.FOOT_SHARES``).
-    support_bushings: the ankle bushings the designed pendulum stands on,
-        in parallel: 1 to walk (the single support the loop must hold), 2
-        to stand on both feet, where with ``full`` shares the same ankle
-        angle meets twice the stiffness.
-    """
-
-    period: float = 0.005
-    zmp_control: bool = True
-    attitude_control: bool = True
-    zmp_weight: float = 100.0
-    command_weight: float = 1e-3
-    reference_lean_weight: float = 100.0
-    process_noise: list[float] = dataclasses.field(default_factory=lambda: [1e-6, 1e-5])
-    disturbance_noise: float = 3e-9
-    measurement_noise: float = 1e-1
-    attitude_bandwidth: float = 20.0
-    attitude_start_time: float = 1.0
-    ankle_limit: float = 0.15
-    hip_limit: float = 0.15
-    foot_share: str = "full"
-    support_bushings: int = 1
 
 
 @dataclasses.dataclass
@@ -123,17 +81,30 @@ class StabilizerDesign:
     joints: dict
     signs: dict
 
+    @property
+    def period(self) -> float:
+        """s, the control period both loops are designed for and run at."""
+        return self.zmp_loop.time_period
 
-def DesignDecoupledStabilizer(params=None, figures: RobotFigures | None = None):
-    """Designs both loops from the nominal robot's derived ``figures``
-    (``robot_figures.DeriveRobotFigures``, in its walking posture; the
-    built-in humanoid's if None): the ZMP
-    loop of each plane on Drake's linearization of its compliant-ankle
-    pendulum, the time-scale figures on its double pendulum.
+
+def DesignDecoupledStabilizer(
+    params: StabilizerParams | None = None,
+    figures: RobotFigures | None = None,
+    *,
+    period: float,
+):
+    """Designs both loops, to run every ``period`` (s, the job's control
+    period), with ``params`` (StabilizerParams() if None) from the nominal
+    robot's derived ``figures`` (``robot_figures.DeriveRobotFigures``, in
+    its walking posture; the built-in humanoid's if None): the ZMP loop of
+    each plane on Drake's linearization of its compliant-ankle pendulum,
+    the time-scale figures on its double pendulum.
 
     Raises:
         ValueError: for a robot without ankle compliance (no ZMP loop can act
-            through a rigid ankle; Kaynov Sec. IV-B).
+            through a rigid ankle; Kaynov Sec. IV-B), or an attitude
+            bandwidth of None (the robot's own: ``resolved_stabilizer_params``
+            gives it).
     """
     params = params or StabilizerParams()
     figures = figures or DeriveRobotFigures("humanoid")
@@ -141,6 +112,11 @@ def DesignDecoupledStabilizer(params=None, figures: RobotFigures | None = None):
         raise ValueError(
             f"robot '{figures.name}' has no ankle compliance: the stabilizer's "
             "ZMP loop acts through it (ankle_compliance in its robot file)"
+        )
+    if params.attitude_bandwidth is None:
+        raise ValueError(
+            "attitude_bandwidth None stands for the robot's own: resolve it "
+            "with resolved_stabilizer_params(params, robot)"
         )
 
     n = params.support_bushings
@@ -154,16 +130,7 @@ def DesignDecoupledStabilizer(params=None, figures: RobotFigures | None = None):
             damping=n * pendulum.damping,
             foot_mass=pendulum.foot_mass,
         )
-        return DesignAnkleZmpLoop(
-            linearization,
-            params.period,
-            zmp_weight=params.zmp_weight,
-            command_weight=params.command_weight,
-            reference_lean_weight=params.reference_lean_weight,
-            process_noise=params.process_noise,
-            disturbance_noise=params.disturbance_noise,
-            measurement_noise=params.measurement_noise,
-        )
+        return DesignAnkleZmpLoop(linearization, period, params)
 
     zmp_loop = design("pitch")
     same = figures.pendulum["roll"] == figures.pendulum["pitch"]
@@ -221,11 +188,20 @@ class DecoupledStabilizer(Diagram):
     before the feet share them.
 
     Args:
-        design: StabilizerDesign (DesignDecoupledStabilizer).
-        params: StabilizerParams (period, switches, limits).
+        design: StabilizerDesign (DesignDecoupledStabilizer): the loops, run
+            at its ``period``, and the attitude bandwidth.
+        params: StabilizerParams (StabilizerParams() if None) the design was
+            made with: its limits and its foot share.
+        zmp_control: bool, the ankle ZMP loop runs (off, the ankles get no
+            command).
+        attitude_control: bool, the hip attitude loop runs.
+        attitude_start_time: s, when the attitude loop starts (after the
+            IMU's static alignment: ``humanoid_options.standing_time``).
     """
 
-    def __init__(self, design, params=None):
+    def __init__(
+        self, design, params=None, *, zmp_control, attitude_control, attitude_start_time
+    ):
         super().__init__()
         p = params or StabilizerParams()
         builder = DiagramBuilder()
@@ -234,9 +210,10 @@ class DecoupledStabilizer(Diagram):
             StabilizerJointCorrections(
                 joint_count=len(SIDES) * len(LEG_ROLES),
                 joints=design.joints,
-                period=p.period,
-                attitude_bandwidth=p.attitude_bandwidth if p.attitude_control else 0.0,
-                attitude_start_time=p.attitude_start_time,
+                period=design.period,
+                attitude_control=attitude_control,
+                attitude_bandwidth=design.attitude_bandwidth,
+                attitude_start_time=attitude_start_time,
                 ankle_limit=p.ankle_limit,
                 hip_limit=p.hip_limit,
                 foot_share=p.foot_share,
@@ -254,7 +231,7 @@ class DecoupledStabilizer(Diagram):
         builder.Connect(inputs.get_output_port(), deviations.get_input_port())
         for i, name in enumerate(("zmp_measured", "zmp_ref", "zmp_planned")):
             builder.ExportInput(inputs.get_input_port(i), name)
-        if p.zmp_control:
+        if zmp_control:
             controller = builder.AddNamedSystem(
                 "ankle_zmp_controller", _MakePlanesController(design)
             )

@@ -71,8 +71,10 @@ class StabilizerJointCorrections(LeafSystem):
         joints: {(side, role): index} for the roles ``ankle_pitch``,
             ``ankle_roll``, ``hip_pitch``, ``hip_roll``.
         period: s, the update period.
-        attitude_bandwidth: rad/s, omega_a (0 turns the hip loop off).
-        attitude_start_time: s.
+        attitude_control: bool, the hip loop runs (off, the hips get no
+            correction).
+        attitude_bandwidth: rad/s, omega_a.
+        attitude_start_time: s, when the hip loop starts.
         ankle_limit, hip_limit: rad.
         foot_share: one of FOOT_SHARES.
         signs: {(side, role): +1 or -1}, the direction of each joint's axis
@@ -85,7 +87,9 @@ class StabilizerJointCorrections(LeafSystem):
         self,
         joint_count,
         joints,
+        *,
         period,
+        attitude_control,
         attitude_bandwidth,
         attitude_start_time,
         ankle_limit,
@@ -97,6 +101,7 @@ class StabilizerJointCorrections(LeafSystem):
         if foot_share not in FOOT_SHARES:
             raise ValueError(f"foot_share must be one of {FOOT_SHARES}")
         self._period = period
+        self._attitude_control = bool(attitude_control)
         self._rate = attitude_bandwidth * period
         self._start = attitude_start_time - 0.5 * period
         self._ankle_limit, self._hip_limit = ankle_limit, hip_limit
@@ -149,7 +154,7 @@ class StabilizerJointCorrections(LeafSystem):
             for u in self._command_port.Eval(context).tolist()
         )
         roll, pitch = hips.tolist()
-        if self._rate > 0.0 and context.get_time() >= self._start:
+        if self._attitude_control and context.get_time() >= self._start:
             limit, rate = self._hip_limit, self._rate
             roll_error, pitch_error = self._attitude_port.Eval(context).tolist()
             roll = min(limit, max(-limit, roll + rate * roll_error))

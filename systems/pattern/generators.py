@@ -24,6 +24,7 @@ METHODS = (
     "drake-zmp",
 )
 DEFAULT_PREVIEW_S = 1.6  # Kim and Kajita: N = 320 at T = 5 ms.
+DEFAULT_GENERATOR = "convolution-exact"  # the humanoid walk's
 
 
 @dataclasses.dataclass

@@ -34,7 +34,11 @@ from zmpwalk.systems.pattern.compliance_feedforward import (
     DeflectionCompensation,
     FootLoadShares,
 )
-from zmpwalk.systems.pattern.generators import DEFAULT_PREVIEW_S, sampled_generator
+from zmpwalk.systems.pattern.generators import (
+    DEFAULT_GENERATOR,
+    DEFAULT_PREVIEW_S,
+    sampled_generator,
+)
 from zmpwalk.systems.pattern.multibody_correction import (
     CorrectForMultibody,
     MultibodyPattern,
@@ -47,8 +51,9 @@ from zmpwalk.systems.planning.zmp_reference import ZmpReference
 
 @dataclasses.dataclass
 class WalkingPatternOptions:
-    """Args:
-    generator: a linear CoM generator (``generators.METHODS``).
+    """The pattern's options; its generator is the walk's (``PlanWalkingPattern``).
+
+    Args:
     corrections: passes of the multibody correction (0: the cart-table
         pattern as the generator gives it).
     compensate_compliance: add the compliance feed-forward to the joint
@@ -57,11 +62,19 @@ class WalkingPatternOptions:
     preview: s, the preview window of the generators that have one.
     """
 
-    generator: str = "convolution-exact"
     corrections: int = 3
     compensate_compliance: bool = True
     clearance: float = DEFAULT_CLEARANCE
     preview: float = DEFAULT_PREVIEW_S
+
+    def check(self, fail):
+        """Refuses the values a pattern can't use (``fail(field, reason)``)."""
+        if self.corrections < 0:
+            fail("corrections", f"must be >= 0, got {self.corrections}")
+        if not self.clearance >= 0.0:
+            fail("clearance", f"must be >= 0 m, got {self.clearance}")
+        if not self.preview > 0.0:
+            fail("preview", f"must be > 0 s, got {self.preview}")
 
 
 @dataclasses.dataclass
@@ -178,6 +191,7 @@ def PlanWalkingPattern(
     ik,
     options: WalkingPatternOptions | None = None,
     gravity=GRAVITY,
+    generator: str = DEFAULT_GENERATOR,
 ) -> WalkingPattern:
     """Plans the walk of ``reference`` for the nominal robot (module docstring).
 
@@ -189,6 +203,7 @@ def PlanWalkingPattern(
             whose ``plant`` and ``robot`` handles the dynamics use, and whose
             robot file's leg gains and ankle compliance the feed-forward.
         options: WalkingPatternOptions.
+        generator: the linear CoM generator (``generators.METHODS``).
     """
     options = options or WalkingPatternOptions()
     t = reference.sample_times(dt)
@@ -205,9 +220,7 @@ def PlanWalkingPattern(
         last = SolveWholeBodyMotion(ik, t, p_WCom, feet, q_guess)
         return last
 
-    generate = sampled_generator(
-        options.generator, dt, com_height, gravity, options.preview
-    )
+    generate = sampled_generator(generator, dt, com_height, gravity, options.preview)
     weight = ik.plant.CalcTotalMass(ik.CreateScratchContext()) * np.array(
         ik.plant.gravity_field().gravity_vector()
     )

@@ -12,15 +12,16 @@ import dataclasses
 import math
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_load
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.systems.planning.footsteps import check_sides
+from zmpwalk.yaml_file import YamlFileError, check_values, load_typed
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 
 
-class ScenarioError(ValueError):
+class ScenarioError(YamlFileError):
     """A scenario that cannot be used; the message is one line for the user."""
 
 
@@ -77,6 +78,10 @@ class Scenario:
     closing_step: bool | None = None
     lpm: LpmConfig | None = None
     stop: str | None = None
+
+    def check(self, fail):
+        """Refuses what can't be walked (``yaml_file.check_values``)."""
+        _check(self, fail)
 
 
 _REQUIRED = (
@@ -139,38 +144,13 @@ def builtin_scenarios() -> list[str]:
 def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     """Parses scenario YAML text; ``source`` names it in error messages."""
 
-    def fail(field, reason):
-        raise ScenarioError(f"{source}: field '{field}': {reason}")
-
-    try:
-        raw = yaml_load(data=text)
-    except Exception as e:  # Drake's YAML parser raises RuntimeError.
-        raise ScenarioError(f"{source}: not valid YAML: {_one_line(e)}") from None
-    if not isinstance(raw, dict):
-        raise ScenarioError(f"{source}: expected a mapping of fields at the top level")
-    known = {f.name for f in dataclasses.fields(Scenario)}
-    for key in raw:
-        if key not in known:
-            fail(key, "unknown field")
+    scenario = load_typed(Scenario, text, source, ScenarioError)
+    raw = yaml_load(data=text)  # a mapping: load_typed checked it
     for key in _REQUIRED:
-        if key not in raw or raw[key] is None:
-            fail(key, "missing required field")
-    try:
-        scenario = yaml_load_typed(schema=Scenario, data=text)
-    except Exception:
-        # Locate the field Drake refused, to name it.
-        for key, value in raw.items():
-            try:
-                yaml_load_typed(schema=Scenario, data=yaml_dump({key: value}))
-            except Exception as e:
-                fail(key, _one_line(e))
-        raise
-    _check(scenario, fail)
+        if raw.get(key) is None:
+            raise ScenarioError.at(source, key, "missing required field")
+    check_values(scenario, source, ScenarioError)
     return scenario
-
-
-def _one_line(error: Exception) -> str:
-    return " ".join(str(error).split())
 
 
 def _check(s: Scenario, fail) -> None:

@@ -51,8 +51,6 @@ from zmpwalk.systems.sensors.imu_noise import AddImuNoise, ImuNoise
 @dataclasses.dataclass
 class AttitudeEstimatorParams:
     """Args:
-    period: s, update period (the IMU's).
-    offset: s, the first update's time (after the IMU's sample it reads).
     kp: rad/s, accelerometer correction gain: the corner of the tilt
         low-pass. Walking accelerations leak as about kp / w of a / g.
     ki: 1/s^2, gyro-bias integrator gain; kp^2 / 4 is critically damped.
@@ -72,10 +70,10 @@ class AttitudeEstimatorParams:
     initial_gyro_bias: rad/s, 3 values, used when alignment_time is 0.
     accel_gate: m/s^2, corrections are skipped while the specific force's
         norm differs from gravity by more (foot impacts).
+
+    When it updates is the run's (``AttitudeEstimator``'s period and offset).
     """
 
-    period: float = 1e-3
-    offset: float = 0.0
     kp: float = 0.1
     ki: float = 0.0025
     alignment_time: float = 1.0
@@ -110,15 +108,18 @@ class AttitudeEstimator(LeafSystem):
         params: AttitudeEstimatorParams.
         gravity: m/s^2, the magnitude of gravity, for the accelerometer gate
             (AddImuAttitudeEstimator takes it from the plant).
+        period: s, the update period (the IMU's).
+        offset: s, the first update's time (after the IMU's sample it reads).
     """
 
-    def __init__(self, params=None, gravity=GRAVITY):
+    def __init__(self, params=None, gravity=GRAVITY, *, period, offset):
         super().__init__()
         p = params or AttitudeEstimatorParams()
         self._p = p
+        self._period = period
         self._gravity = float(gravity)
-        self._alignment_samples = round(p.alignment_time / p.period)
-        self._alignment_delay = p.alignment_delay - 0.5 * p.period
+        self._alignment_samples = round(p.alignment_time / period)
+        self._alignment_delay = p.alignment_delay - 0.5 * period
         self._gyro_port = self.DeclareVectorInputPort("gyro", 3)
         self._accel_port = self.DeclareVectorInputPort("accelerometer", 3)
         self._attitude_group = self.DeclareDiscreteState(2)
@@ -137,7 +138,7 @@ class AttitudeEstimator(LeafSystem):
             "angular_velocity", self._rate_group
         )
         self._bias_port = self.DeclareStateOutputPort("gyro_bias", self._bias_group)
-        self.DeclarePeriodicDiscreteUpdateEvent(p.period, p.offset, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, offset, self._update)
 
     def get_gyro_input_port(self):
         return self._gyro_port
@@ -184,7 +185,7 @@ class AttitudeEstimator(LeafSystem):
             if norm_f > 0.0 and abs(norm_f - self._gravity) < p.accel_gate:
                 ax, ay, az = fx / norm_f, fy / norm_f, fz / norm_f
                 ex, ey, ez = ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx
-            dt = p.period
+            dt = self._period
             # 1/n: a running mean of the first samples, then alignment_kp.
             kp = max(p.alignment_kp, 1.0 / (n * dt)) if aligning else p.kp
             ki_dt = 0.0 if aligning else p.ki * dt
@@ -232,15 +233,21 @@ def AddImuAttitudeEstimator(
     estimator_params=None,
     expected_acceleration_port=None,
     duration=None,
+    *,
+    period,
+    imu_offset,
+    estimator_offset,
+    integration_step,
+    seed,
 ):
     """Adds Drake's Gyroscope and Accelerometer at `imu_frame` (a frame fixed to
     a body, e.g. HumanoidHandles.imu_frame), the IMU's noise model
     (``imu_noise.AddImuNoise``: the signals integrated at the plant's step,
     ImuNoise) and AttitudeEstimator, wired to `plant`'s body pose, velocity
     and acceleration ports. Systems are named "imu_gyroscope",
-    "imu_accelerometer", "imu_noise" and "attitude_estimator". Give the
-    estimator an offset after the noise model's (the same period): it then
-    reads each IMU sample as soon as it is taken.
+    "imu_accelerometer", "imu_noise" and "attitude_estimator". Both deliver
+    every ``period`` s; give the estimator an offset after the noise
+    model's: it then reads each IMU sample as soon as it is taken.
 
     Args:
         expected_acceleration_port: an output port of the IMU's planned
@@ -254,6 +261,12 @@ def AddImuAttitudeEstimator(
             unplanned acceleration.
         duration: s, how long the IMU runs (``ImuNoise``; None if it is
             noise-free).
+        period: s, the IMU's output period and the estimator's update period.
+        imu_offset: s, the IMU's first sample (``ImuNoise``'s offset).
+        estimator_offset: s, the estimator's first update.
+        integration_step: s, the step the IMU integrates the ideal signals
+            at (``ImuNoise``).
+        seed: int, the IMU's noise seed.
     """
     body = imu_frame.body()
     X_BS = imu_frame.GetFixedPoseInBodyFrame()
@@ -264,7 +277,12 @@ def AddImuAttitudeEstimator(
     )
     estimator = builder.AddNamedSystem(
         "attitude_estimator",
-        AttitudeEstimator(estimator_params, gravity=np.linalg.norm(g_W)),
+        AttitudeEstimator(
+            estimator_params,
+            gravity=np.linalg.norm(g_W),
+            period=period,
+            offset=estimator_offset,
+        ),
     )
     for sensor in (gyroscope, accelerometer):
         builder.Connect(
@@ -292,6 +310,10 @@ def AddImuAttitudeEstimator(
         specific_force,
         noise_params,
         duration,
+        period=period,
+        offset=imu_offset,
+        integration_step=integration_step,
+        seed=seed,
     )
     builder.Connect(noise.get_gyro_output_port(), estimator.get_gyro_input_port())
     builder.Connect(

@@ -30,12 +30,10 @@ _FT_NOISE_STREAM = 1  # Philox key word separating the F/T noise from the IMU's
 @dataclasses.dataclass
 class FootWrenchSensorParams:
     """The two ankle F/T sensors. Wrenches are [tau (N m); f (N)], Drake's
-    SpatialForce order.
+    SpatialForce order. When it is read, and its noise's seed, are the
+    run's (``FootWrenchSensor``'s period, offset and seed).
 
     Args:
-        period: s, sample period: the period its consumer reads it at.
-        offset: s, the first periodic sample's time; sample k >= 1 is taken
-            at offset + (k - 1) period (sample 0 at the start).
         sample_period: s, the period the sensor itself samples at (1 kHz):
             a reading is one such sample, without an anti-aliasing filter,
             whatever the period it is read at.
@@ -46,11 +44,8 @@ class FootWrenchSensorParams:
         bias_right, bias_left: [N m x3, N x3], constant offsets of each sensor.
         force_limit: N, each force axis saturates at +-force_limit.
         torque_limit: N m, each torque axis saturates at +-torque_limit.
-        seed: fixes the noise; same seed, same samples.
     """
 
-    period: float = 1e-3
-    offset: float = 0.0
     sample_period: float = 1e-3
     force_noise_density: float = 0.0
     torque_noise_density: float = 0.0
@@ -58,7 +53,6 @@ class FootWrenchSensorParams:
     bias_left: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 6)
     force_limit: float = 2000.0
     torque_limit: float = 300.0
-    seed: int = 0
 
 
 class FootWrenchSensor(LeafSystem):
@@ -97,13 +91,20 @@ class FootWrenchSensor(LeafSystem):
         duration: s, how long the run is, or None: the noise of the samples
             up to then is drawn here, before the run (the same draws, read
             from a table); later samples draw theirs as they come.
+        period: s, the period its consumer reads it at (a humanoid run's
+            control period: ``humanoid_options.run_timing``).
+        offset: s, the first periodic sample's time; sample k >= 1 is taken
+            at offset + (k - 1) period (sample 0 at the start).
+        seed: int, fixes the noise; same seed, same samples.
     """
 
-    def __init__(self, joint_indices, params=None, duration=None):
+    def __init__(
+        self, joint_indices, params=None, duration=None, *, period, offset, seed
+    ):
         super().__init__()
         params = params or FootWrenchSensorParams()
         self._joint_indices = [int(joint_indices[s]) for s in SIDES]
-        self._sample_index = SampleIndex(params.period, params.offset)
+        self._sample_index = SampleIndex(period, offset)
         h = params.sample_period
         std = [white_noise_std(params.torque_noise_density, h)] * 3
         std += [white_noise_std(params.force_noise_density, h)] * 3
@@ -115,10 +116,10 @@ class FootWrenchSensor(LeafSystem):
         self._reaction_forces_port = self.DeclareAbstractInputPort(
             "reaction_forces", AbstractValue.Make([SpatialForce()])
         )
-        self._gaussian = DeclareGaussianScratch(self, params.seed, _FT_NOISE_STREAM, 12)
+        self._gaussian = DeclareGaussianScratch(self, seed, _FT_NOISE_STREAM, 12)
         self._noise_table = np.zeros((0, 12))
         if self._has_noise and duration is not None:
-            gaussian = CounterGaussian(params.seed, _FT_NOISE_STREAM, 12)
+            gaussian = CounterGaussian(seed, _FT_NOISE_STREAM, 12)
             count = self._sample_index(duration) + 1
             self._noise_table = self._noise_std * gaussian.draw_range(0, count)
         depends = {self.all_input_ports_ticket(), self.time_ticket()}

@@ -39,7 +39,7 @@ from pydrake.systems.framework import LeafSystem
 from zmpwalk.models.contact import GROUND_HEIGHT, LOADED_FOOT_FORCE
 from zmpwalk.models.robot_figures import bodies_below
 from zmpwalk.models.robot_file import SIDES
-from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor, FootWrenchSensorParams
+from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensor
 
 
 @dataclasses.dataclass
@@ -93,11 +93,11 @@ class ZmpFromFootWrenches(LeafSystem):
         plant: the finalized MultibodyPlant (read in the constructor only).
         robot: HumanoidHandles (ft_sensor_frame per side).
         params: ZmpFromFootWrenchesParams.
-        period: s, the sample period.
-        offset: s, the first periodic sample's time.
+        period: s, the sample period (the sensors').
+        offset: s, the first periodic sample's time (the sensors').
     """
 
-    def __init__(self, plant, robot, params=None, period=1e-3, offset=0.0):
+    def __init__(self, plant, robot, params=None, *, period, offset):
         super().__init__()
         params = params or ZmpFromFootWrenchesParams()
         self._threshold = params.force_threshold
@@ -222,26 +222,35 @@ def AddFootWrenchZmp(
     zmp_params=None,
     name_prefix="",
     duration=None,
+    *,
+    period,
+    offset,
+    seed,
 ):
     """Adds FootWrenchSensor (its noise drawn before a run of ``duration``
     s, if given) and ZmpFromFootWrenches, wired to `plant`; the ZMP samples
-    the sensors at their period and offset.
+    the sensors every ``period`` s from ``offset`` s on (FootWrenchSensor's
+    period and offset), the noise from ``seed``.
 
     Returns:
         (sensor, zmp): the two systems, named "foot_wrench_sensor" and
         "zmp_from_foot_wrenches" after ``name_prefix`` (which tells a second
         pair in one builder from the first).
     """
-    sensor_params = sensor_params or FootWrenchSensorParams()
     sensor = builder.AddNamedSystem(
         f"{name_prefix}foot_wrench_sensor",
-        FootWrenchSensor(robot.ft_sensor_joint_index, sensor_params, duration),
+        FootWrenchSensor(
+            robot.ft_sensor_joint_index,
+            sensor_params,
+            duration,
+            period=period,
+            offset=offset,
+            seed=seed,
+        ),
     )
     zmp = builder.AddNamedSystem(
         f"{name_prefix}zmp_from_foot_wrenches",
-        ZmpFromFootWrenches(
-            plant, robot, zmp_params, sensor_params.period, sensor_params.offset
-        ),
+        ZmpFromFootWrenches(plant, robot, zmp_params, period=period, offset=offset),
     )
     builder.Connect(
         plant.get_reaction_forces_output_port(),

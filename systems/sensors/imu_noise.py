@@ -49,18 +49,13 @@ _IMU_NOISE_STREAM = 2  # Philox key word separating the IMU noise from the F/T's
 
 @dataclasses.dataclass
 class ImuNoiseParams:
-    """Noise, bias and range of the gyro and accelerometer, per axis.
+    """Noise, bias and range of the gyro and accelerometer, per axis. When
+    the IMU delivers, the step it integrates at and its noise's seed are
+    the run's (``ImuNoise``'s period, offset, integration_step and seed).
 
     Args:
-        period: s, output period of both sensors (each sample is the mean
-            of the signal over the period before it).
-        offset: s, the first sample's time; sample k >= 1 at offset + (k -
-            1) period.
-        integration_step: s, the step at which the ideal signals are
-            integrated for the means (the plant's step: the signals are
-            constant over it).
         gyro_noise_density: rad/s/sqrt(Hz), white noise; a sample's std is
-            ``noise.white_noise_std`` of it at ``period``.
+            ``noise.white_noise_std`` of it at the output period.
         gyro_bias: rad/s, 3 turn-on biases (the random walk starts here).
         gyro_bias_random_walk: rad/s/sqrt(s), bias drift; after T seconds its
             std is gyro_bias_random_walk sqrt(T).
@@ -68,12 +63,8 @@ class ImuNoiseParams:
         accel_noise_density: m/s^2/sqrt(Hz), white noise.
         accel_bias: m/s^2, 3 constant biases.
         accel_limit: m/s^2, saturation.
-        seed: fixes all the noise; same seed, same samples.
     """
 
-    period: float = 1e-3
-    offset: float = 0.0
-    integration_step: float = 1e-3
     gyro_noise_density: float = 0.0
     gyro_bias: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 3)
     gyro_bias_random_walk: float = 0.0
@@ -81,10 +72,9 @@ class ImuNoiseParams:
     accel_noise_density: float = 0.0
     accel_bias: list[float] = dataclasses.field(default_factory=lambda: [0.0] * 3)
     accel_limit: float = 8 * GRAVITY
-    seed: int = 0
 
 
-def TypicalMemsImuNoise(seed=0):
+def TypicalMemsImuNoise():
     """A consumer-grade MEMS IMU, gyro uncalibrated, accelerometer
     calibrated: gyro 0.0045 deg/s/sqrt(Hz) (0.1 deg/s per sample at 1 kHz)
     with turn-on biases of ~0.5 deg/s and a 1e-3 deg/s/sqrt(s) drift;
@@ -95,7 +85,6 @@ def TypicalMemsImuNoise(seed=0):
         gyro_bias=np.deg2rad([0.5, -0.4, 0.3]).tolist(),
         gyro_bias_random_walk=math.radians(1e-3),
         accel_noise_density=white_noise_density(0.08, 1e-3),
-        seed=seed,
     )
 
 
@@ -127,35 +116,38 @@ def has_random_noise(params) -> bool:
     )
 
 
-def imu_noise_table(params, duration) -> ImuNoiseTable:
-    """The noise of the samples of ``params`` (ImuNoiseParams) up to
-    ``duration`` (s) and one more, by the definition (ImuNoise): sample k covers the m =
-    period / h integration steps j = k m, ..., k m + m - 1 (h the
-    integration step) and adds mean_j(b_j + sigma_g n_j) and
-    mean_j(b_a + sigma_a n''_j), with b_j+1 = b_j + sigma_b sqrt(h) n'_j from
-    the turn-on bias, the normals of step j drawn from the seed by j. A
-    sample at t = 0 with an offset of 0 covers no step and adds nothing.
+def imu_noise_table(
+    params, duration, *, period, offset, integration_step, seed
+) -> ImuNoiseTable:
+    """The noise of the samples of ``params`` (ImuNoiseParams) delivered
+    every ``period`` s from ``offset`` s on, up to ``duration`` (s) and one
+    more, by the definition (ImuNoise): sample k covers the m = period / h
+    integration steps j = k m, ..., k m + m - 1 (h the ``integration_step``,
+    s) and adds mean_j(b_j + sigma_g n_j) and mean_j(b_a + sigma_a n''_j),
+    with b_j+1 = b_j + sigma_b sqrt(h) n'_j from the turn-on bias, the
+    normals of step j drawn from ``seed`` by j. A sample at t = 0 with an
+    offset of 0 covers no step and adds nothing.
 
     Raises ValueError unless the period is a whole number of integration
     steps and the first sample covers none or a whole period of them.
     """
-    p, h = params, params.integration_step
-    m = round(p.period / h)
-    if m < 1 or not math.isclose(m * h, p.period, rel_tol=1e-9):
+    p, h = params, integration_step
+    m = round(period / h)
+    if m < 1 or not math.isclose(m * h, period, rel_tol=1e-9):
         raise ValueError(
-            f"ImuNoiseParams.period: {p.period} s is not a whole number of"
+            f"ImuNoise period: {period} s is not a whole number of"
             f" integration steps ({h} s)"
         )
-    first_steps = math.ceil(p.offset / h - 1e-6)
+    first_steps = math.ceil(offset / h - 1e-6)
     if first_steps not in (0, m):
         raise ValueError(
-            f"ImuNoiseParams.offset: the first sample at {p.offset} s covers"
+            f"ImuNoise offset: the first sample at {offset} s covers"
             f" {first_steps} integration steps, neither 0 nor a period's {m}"
         )
     # The instants as the simulator computes them, offset + k period, one
     # past the duration (a sample at its very end is not lost to rounding).
-    count = max(1, math.floor((duration - p.offset) / p.period) + 2)
-    times = p.offset + np.arange(count) * p.period
+    count = max(1, math.floor((duration - offset) / period) + 2)
+    times = offset + np.arange(count) * period
     skip = 1 if first_steps == 0 else 0  # the sample at t = 0 covers no step
     n = len(times) - skip
     walk_std = p.gyro_bias_random_walk * math.sqrt(h)
@@ -165,7 +157,7 @@ def imu_noise_table(params, duration) -> ImuNoiseTable:
         + [walk_std] * 3
     )
     if has_random_noise(p):
-        gaussian = CounterGaussian(p.seed, _IMU_NOISE_STREAM, 9)
+        gaussian = CounterGaussian(seed, _IMU_NOISE_STREAM, 9)
         normals = gaussian.draw_range(0, n * m).reshape(n, m, 9)
         white, walk, total = np.moveaxis((_mean_weights(m) @ normals) * stds, 1, 0)
     else:
@@ -214,27 +206,45 @@ class ImuNoise(Diagram):
         duration: s, how long the IMU runs: its noise is drawn up to then
             (past it the readings are NaN). None for a noise-free IMU (biases
             only), which runs for any time.
+        period: s, the output period of both sensors (each sample is the
+            mean of the signal over the period before it; a humanoid run's
+            control period: ``humanoid_options.run_timing``).
+        offset: s, the first sample's time; sample k >= 1 at offset + (k -
+            1) period.
+        integration_step: s, the step h at which the ideal signals are
+            integrated for the means (the plant's step: the signals are
+            constant over it).
+        seed: int, fixes all the noise; same seed, same samples.
     """
 
-    def __init__(self, params=None, duration=None):
+    def __init__(
+        self, params=None, duration=None, *, period, offset, integration_step, seed
+    ):
         super().__init__()
         p = params or ImuNoiseParams()
         noisy = has_random_noise(p)
         if noisy and duration is None:
             raise ValueError("ImuNoise: a noisy IMU needs the run's duration")
         # Noise-free, two samples give the biases (held for ever after).
-        horizon = p.offset + p.period if duration is None else duration
-        self._table = imu_noise_table(p, horizon)
-        self._period = p.period
+        horizon = offset + period if duration is None else duration
+        self._table = imu_noise_table(
+            p,
+            horizon,
+            period=period,
+            offset=offset,
+            integration_step=integration_step,
+            seed=seed,
+        )
+        self._period = period
         self._turn_on_bias = np.array(p.gyro_bias, dtype=float)
         builder = DiagramBuilder()
         integrals = builder.AddNamedSystem("integrals", Multiplexer([3, 3]))
         sampled, previous = (
-            builder.AddNamedSystem(name, ZeroOrderHold(p.period, 6, p.offset))
+            builder.AddNamedSystem(name, ZeroOrderHold(period, 6, offset))
             for name in ("integrals_at_sample", "integrals_at_previous_sample")
         )
         both = builder.AddNamedSystem("both_samples", Multiplexer([6, 6]))
-        eye = np.eye(6) / p.period
+        eye = np.eye(6) / period
         mean = builder.AddNamedSystem(
             "mean_over_period", MatrixGain(np.hstack([eye, -eye]))
         )
@@ -307,16 +317,35 @@ def _mean_weights(m):
 
 
 def AddImuNoise(
-    builder, angular_velocity_port, specific_force_port, params=None, duration=None
+    builder,
+    angular_velocity_port,
+    specific_force_port,
+    params=None,
+    duration=None,
+    *,
+    period,
+    offset,
+    integration_step,
+    seed,
 ):
     """Adds ImuNoise ("imu_noise", running for ``duration`` s: None if it is
-    noise-free) fed the integrals of the ideal ``angular_velocity_port``
-    (rad/s) and ``specific_force_port`` (m/s^2), each integrated by a
-    DiscreteTimeIntegrator at the params' integration_step
+    noise-free; delivering every ``period`` s from ``offset`` s on, its
+    noise from ``seed``) fed the integrals of the ideal
+    ``angular_velocity_port`` (rad/s) and ``specific_force_port`` (m/s^2),
+    each integrated by a DiscreteTimeIntegrator at ``integration_step`` (s)
     ("imu_angular_velocity_integral", "imu_specific_force_integral").
     Returns the ImuNoise."""
-    params = params or ImuNoiseParams()
-    noise = builder.AddNamedSystem("imu_noise", ImuNoise(params, duration))
+    noise = builder.AddNamedSystem(
+        "imu_noise",
+        ImuNoise(
+            params,
+            duration,
+            period=period,
+            offset=offset,
+            integration_step=integration_step,
+            seed=seed,
+        ),
+    )
     for name, port, target in (
         (
             "imu_angular_velocity_integral",
@@ -330,7 +359,7 @@ def AddImuNoise(
         ),
     ):
         integrator = builder.AddNamedSystem(
-            name, DiscreteTimeIntegrator(3, params.integration_step)
+            name, DiscreteTimeIntegrator(3, integration_step)
         )
         builder.Connect(port, integrator.get_input_port())
         builder.Connect(integrator.get_output_port(), target)
