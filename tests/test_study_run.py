@@ -126,8 +126,7 @@ def test_failing_run_is_a_row(client, tmp_path):
     multiple of, refused when the diagram is built) is a row with its error
     status, beside the run that succeeds; the study completes."""
     text = FAST_JOB + (
-        "parameters:\n  cases:\n    good: {}\n"
-        "    bad: {plant.time_step: 0.002}\n"
+        "parameters:\n  cases:\n    good: {}\n    bad: {plant.time_step: 0.002}\n"
     )
     result = run_study(parse_study(text, "s.yaml"), tmp_path, client=client, quiet=True)
     status = dict(zip(result.table["case"], result.table["status"]))
