@@ -56,12 +56,11 @@ from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.diagrams.humanoid_loop import (
-    AddHumanoidFootWrenchZmp,
-    AddHumanoidImu,
     AddHumanoidPlant,
     humanoid_simulator,
     run_humanoid,
 )
+from zmpwalk.diagrams.humanoid_sensors import AddHumanoidFootWrenchZmp, AddHumanoidImu
 from zmpwalk.diagrams.humanoid_walk import (
     HumanoidWalkOptions,
     MakeHumanoidWalkDiagram,

@@ -53,7 +53,15 @@ CONTROL_PERIOD = 0.005  # s, the stabilizer's and the log's period
 # m, the feet's separation in Kaynov's walking posture (kaynov-ten-steps);
 # the CoM height is the robot's (its robot file's walking posture).
 FOOT_SEPARATION = 0.19
-EXCITED_JOINT = {"ankle": "ankle_pitch", "hip": "hip_pitch", "zmp-step": None}
+EXCITED_JOINT = {
+    "ankle": "ankle_pitch",
+    "hip": "hip_pitch",
+    "zmp-step": None,
+    "none": None,
+}
+# s the robot stands after the last push of ``excite="none"``: time to come
+# to rest (a CoM speed below 1 cm/s within 3 s of a push).
+REST_TIME = 3.0
 # The standing ZMP loop is designed on both ankle bushings in parallel (the
 # stiffness the ``full`` shares meet), and follows a reference change faster
 # than the walk's, whose reference is the plan (1/rad^2, against the ZMP
@@ -73,7 +81,9 @@ class BalanceOptions(HumanoidLoopOptions):
         excite: "ankle" or "hip", the joints driven by the sinusoid, or
             "zmp-step": the reference ZMP steps forward by ``amplitude_m``
             at the excitation's start, with the posture unchanged (the ZMP
-            loop must move the robot's ZMP there on its own).
+            loop must move the robot's ZMP there on its own), or "none":
+            the robot stands still, with both loops, for its ``pushes``
+            (``excitation_end``).
         amplitude_deg: deg, amplitude A of the excitation.
         amplitude_m: m, the step of "zmp-step".
         frequency_hz: Hz, its frequency f.
@@ -83,9 +93,9 @@ class BalanceOptions(HumanoidLoopOptions):
         ramp_time: s, the excitation's amplitude ramps in and out over it
             (``balance_excitation``).
         zmp_control: bool, or None for the loop the test exercises (on for
-            the hip test and the ZMP step).
+            the hip test, the ZMP step and none).
         attitude_control: bool, or None for the loop the test exercises (on
-            for the ankle test).
+            for the ankle test and none).
         stabilizer_params: by default the standing design: the robot's own
             standing attitude bandwidth (None:
             ``stabilizer_params.resolved_stabilizer_params``), the ZMP loop
@@ -143,7 +153,9 @@ def resolved_balance_options(options: BalanceOptions) -> BalanceOptions:
     return dataclasses.replace(
         options,
         zmp_control=(options.excite != "ankle") if zmp is None else zmp,
-        attitude_control=(options.excite == "ankle") if attitude is None else attitude,
+        attitude_control=(options.excite in ("ankle", "none"))
+        if attitude is None
+        else attitude,
     )
 
 
@@ -166,6 +178,17 @@ def excitation_start(options: BalanceOptions) -> float:
     return standing_time(options) + options.level_time
 
 
+def excitation_end(options: BalanceOptions) -> float:
+    """s, when the excitation ends: ``cycles`` periods after its start, or
+    for ``none`` REST_TIME after the last push (after the start without
+    one)."""
+    start = excitation_start(options)
+    if options.excite == "none":
+        pushed = (p.time + p.duration for p in options.pushes)
+        return max([start, *pushed]) + REST_TIME
+    return start + options.cycles / options.frequency_hz
+
+
 def balance_excitation(options: BalanceOptions, period: float, signs=None):
     """A joint-state trajectory adding A w(t) sin(2 pi f (t - start)) to both
     ankle pitch or both hip pitch references (and its rate to their
@@ -179,7 +202,7 @@ def balance_excitation(options: BalanceOptions, period: float, signs=None):
     Returns (PiecewisePolynomial of [q (12); v (12)], angle rad, times s).
     """
     start, frequency = excitation_start(options), options.frequency_hz
-    end = start + options.cycles / frequency
+    end = excitation_end(options)
     times = np.arange(0.0, end + 1.0 + period, period)
     phase = 2 * np.pi * frequency * (times - start)
     ramp = min(options.ramp_time, 0.25 / frequency)
@@ -224,8 +247,7 @@ def MakeHumanoidBalanceDiagram(
     robot = load_robot_file(options.robot)
     figures = DeriveRobotFigures(robot, foot_separation=FOOT_SEPARATION)
     trajectory, angle, angle_t = balance_excitation(options, period, figures.leg_signs)
-    start = excitation_start(options)
-    end = start + options.cycles / options.frequency_hz
+    start, end = excitation_start(options), excitation_end(options)
     builder = DiagramBuilder()
     parts = AddHumanoidPlant(builder, options)
     AddPushes(builder, parts.plant, parts.robot.trunk, options.pushes)
@@ -251,6 +273,10 @@ def MakeHumanoidBalanceDiagram(
     zmp_ref_port = zmp_ref.get_output_port()
     # Standing on both feet: each carries half of the planned load.
     shares = builder.AddNamedSystem("foot_shares", ConstantVectorSource([0.5, 0.5]))
+    half = FOOT_SEPARATION / 2  # the feet rest at (0, -/+ half): [right, left]
+    footholds = builder.AddNamedSystem(
+        "footholds", ConstantVectorSource([0.0, -half, 0.0, half])
+    )
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -262,6 +288,7 @@ def MakeHumanoidBalanceDiagram(
         zmp_planned_port=planned.get_output_port(),
         period=period,
         duration=end + options.settle_time,
+        footholds_port=footholds.get_output_port(),
     )
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, {})
     name = f"{figures.name}_balance_{options.excite}"

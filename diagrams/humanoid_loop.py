@@ -28,8 +28,12 @@ from zmpwalk.diagrams.humanoid_options import (
     HumanoidLoopOptions,
     RunTiming,
     run_timing,
-    sensor_params_as_run,
     stabilizer_on,
+)
+from zmpwalk.diagrams.humanoid_sensors import (
+    AddHumanoidDcmEstimator,
+    AddHumanoidFootWrenchZmp,
+    AddHumanoidImu,
 )
 from zmpwalk.diagrams.results.signal_log import FindLogs, LogSignals
 from zmpwalk.diagrams.results.walk_result import simulate_recorded
@@ -41,7 +45,6 @@ from zmpwalk.systems.control.stabilizer import (
     DesignDecoupledStabilizer,
 )
 from zmpwalk.systems.control.stabilizer_params import resolved_stabilizer_params
-from zmpwalk.systems.sensors.attitude_estimator import AddImuAttitudeEstimator
 from zmpwalk.systems.sensors.contact_zmp import (
     BasePositionAtStepStart,
     ZmpFromBaseContactWrench,
@@ -50,7 +53,6 @@ from zmpwalk.systems.sensors.fall_detector import (
     AddFallDetector,
     QuaternionBaseTrunkPose,
 )
-from zmpwalk.systems.sensors.ft_zmp import AddFootWrenchZmp
 
 FALL_DROP = 0.2  # m, of the pelvis below its initial height (0.65 m -> 0.45 m)
 FALL_TILT = 0.6  # rad, trunk tilt
@@ -84,6 +86,7 @@ class HumanoidLoop:
         design: its StabilizerDesign, or None.
         desired_state: the output port the motors' desired state comes from.
         timing: the RunTiming the sensors and the stabilizer run at.
+        dcm_estimator: the DcmEstimator, or None without footholds.
     """
 
     parts: object
@@ -95,46 +98,7 @@ class HumanoidLoop:
     design: object
     desired_state: object
     timing: RunTiming
-
-
-def AddHumanoidFootWrenchZmp(builder, parts, options, timing: RunTiming, duration):
-    """The ankle F/T sensors of ``options`` as run (``sensor_params_as_run``)
-    and their ZMP (``AddFootWrenchZmp``), sampled at ``timing``, for a job
-    of ``duration`` s. Returns (sensor, zmp)."""
-    ft, _ = sensor_params_as_run(options)
-    return AddFootWrenchZmp(
-        builder,
-        parts.plant,
-        parts.robot,
-        ft,
-        duration=duration,
-        period=timing.period,
-        offset=timing.sample_offset,
-        seed=timing.ft_seed,
-    )
-
-
-def AddHumanoidImu(
-    builder, parts, options, timing: RunTiming, duration, imu_acceleration_port=None
-):
-    """The chest IMU of ``options`` as run (``sensor_params_as_run``) and its
-    attitude estimator (``AddImuAttitudeEstimator``), sampled at ``timing``,
-    for a job of ``duration`` s. Returns the ImuAttitude."""
-    _, imu = sensor_params_as_run(options)
-    return AddImuAttitudeEstimator(
-        builder,
-        parts.plant,
-        parts.robot.imu_frame,
-        imu,
-        options.attitude_estimator,
-        imu_acceleration_port,
-        duration,
-        period=timing.period,
-        imu_offset=timing.sample_offset,
-        estimator_offset=timing.estimator_offset,
-        integration_step=timing.plant_step,
-        seed=timing.imu_seed,
-    )
+    dcm_estimator: object = None
 
 
 def AddHumanoidLoop(
@@ -150,6 +114,7 @@ def AddHumanoidLoop(
     *,
     period,
     duration,
+    footholds_port=None,
 ) -> HumanoidLoop:
     """Adds the sensors and the stabilizer of ``options`` at the control
     ``period`` (s; as run: ``run_timing``, ``sensor_params_as_run``), the
@@ -162,7 +127,9 @@ def AddHumanoidLoop(
     given, is taken out of its accelerometer (``AddImuAttitudeEstimator``).
     The ZMP the pattern gives on its own is ``zmp_planned_port``
     (``DecoupledStabilizer``), by default the reference. The job runs for
-    ``duration`` s (the IMU's noise is drawn up to then).
+    ``duration`` s (the IMU's noise is drawn up to then). With
+    ``footholds_port`` (where the feet rest: [right x, y, left x, y]) the
+    DCM estimator reads the sensors (``AddHumanoidDcmEstimator``).
 
     Raises:
         OptionsError: for a control period off the plant's steps
@@ -174,6 +141,18 @@ def AddHumanoidLoop(
     imu = AddHumanoidImu(
         builder, parts, options, timing, duration, imu_acceleration_port
     )
+    dcm_estimator = None
+    if footholds_port is not None:
+        dcm_estimator = AddHumanoidDcmEstimator(
+            builder,
+            parts,
+            options,
+            timing,
+            figures.com_height,
+            zmp,
+            imu,
+            footholds_port,
+        )
     fall_detector = AddFallDetector(
         builder,
         plant,
@@ -224,6 +203,7 @@ def AddHumanoidLoop(
         design,
         desired_state,
         timing,
+        dcm_estimator,
     )
 
 
@@ -266,6 +246,8 @@ def AddHumanoidLogsAndPorts(builder, loop, zmp_ref_port, period, extra):
     }
     if (stabilizer := loop.stabilizer) is not None:
         ports["correction"] = stabilizer.get_desired_state_correction_output_port()
+    if (estimator := loop.dcm_estimator) is not None:
+        ports["dcm_estimate"] = estimator.get_estimate_output_port()
     logs = LogSignals(builder, ports, period)
     for name in ("zmp_ref", "zmp_measured", "desired_state"):
         builder.ExportOutput(ports[name], name)

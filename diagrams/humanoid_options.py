@@ -37,6 +37,7 @@ from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.disturbance.push import Push
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
+from zmpwalk.systems.sensors.dcm_estimator import DcmEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
 from zmpwalk.systems.sensors.imu_noise import ImuNoiseParams, TypicalMemsImuNoise
 from zmpwalk.systems.sensors.noise import sample_offset, white_noise_density
@@ -86,6 +87,9 @@ class HumanoidLoopOptions:
         stabilizer_params: StabilizerParams of both loops, which run at the
             control period when ``stabilizer_on`` says, the attitude loop
             from ``standing_time`` on (``run_timing``).
+        dcm_estimator: DcmEstimatorParams of the CoM and DCM estimate
+            (``systems/sensors/dcm_estimator.py``), updated with the
+            attitude estimator.
     """
 
     robot: str = "humanoid"
@@ -119,6 +123,9 @@ class HumanoidLoopOptions:
     )
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=StabilizerParams
+    )
+    dcm_estimator: DcmEstimatorParams = dataclasses.field(
+        default_factory=DcmEstimatorParams
     )
 
     def check(self, fail):

@@ -16,7 +16,7 @@ from functools import partial
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, TrajectorySource
+from pydrake.systems.primitives import Adder, MatrixGain, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.diagrams.humanoid_loop import (
@@ -41,7 +41,7 @@ from zmpwalk.diagrams.results.painter import LazyFigures
 from zmpwalk.diagrams.results.replay import replay_recorder
 from zmpwalk.diagrams.results.walk_result import WalkResult
 from zmpwalk.models.robot_figures import DeriveRobotFigures
-from zmpwalk.models.robot_file import load_robot_file
+from zmpwalk.models.robot_file import SIDES, load_robot_file
 from zmpwalk.systems.disturbance.push import (
     AddPushes,
     push_force_columns,
@@ -63,6 +63,7 @@ from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,
     ContactSchedule,
     ContactScheduleTrajectory,
+    contact_schedule_selection,
 )
 from zmpwalk.systems.planning.scenario import Scenario, require_feet_apart
 from zmpwalk.systems.planning.swing_foot import SwingFootTrajectory
@@ -251,6 +252,13 @@ def MakeHumanoidWalkDiagram(
             PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.foot_shares.T)
         ),
     )
+    footholds = builder.AddNamedSystem(
+        "footholds",
+        MatrixGain(
+            contact_schedule_selection([f"{s}_foot_{a}" for s in SIDES for a in "xy"])
+        ),
+    )
+    builder.Connect(schedule, footholds.get_input_port())
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -262,6 +270,7 @@ def MakeHumanoidWalkDiagram(
         imu_acceleration.get_output_port(),
         period=period,
         duration=pattern.schedule.duration,
+        footholds_port=footholds.get_output_port(),
     )
     extra = {"com_ref": com_port, "schedule": schedule}
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref, period, extra)

@@ -16,6 +16,7 @@ raises ``RobotFileError``, one line naming the file, the field and the reason.
 
 # No postponed annotations here: yaml_load_typed reads the field types.
 import dataclasses
+import math
 from pathlib import Path
 
 from zmpwalk.models.contact import Sole, SoleContact
@@ -33,6 +34,8 @@ SIDES = ("right", "left")
 # (whatever the robot's own order along the chain).
 LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 HELD_BY = ("weld", "posture")
+# The step limits a robot file may give (None: derived), with their units.
+STEP_LIMITS = {"max_step_length": "m", "min_step_time": "s", "min_stance_width": "m"}
 
 
 class RobotFileError(YamlFileError):
@@ -205,6 +208,13 @@ class RobotFile:
             (320). Its sampled loop goes through the hip servos and the
             upper body: on JVRC-1 320 rad/s rings the standing robot over in
             2 s, 160 holds it.
+        max_step_length: m, the longest step, from the stance sole's origin
+            to the landing one's along the walk; None: derived from the legs
+            (``capture_limits.DeriveStepLimits``).
+        min_step_time: s, the shortest single support (one swing); None:
+            derived from the swing of ``max_step_length``.
+        min_stance_width: m, the least lateral distance between the soles'
+            origins, at least ``feet.width``; None: derived from the sole.
         path: the file it was read from (set by ``load_robot_file``).
     """
 
@@ -225,6 +235,9 @@ class RobotFile:
     posture: Posture = dataclasses.field(default_factory=Posture)
     contact: SoleContact = dataclasses.field(default_factory=SoleContact)
     standing_attitude_bandwidth: float = 0.0
+    max_step_length: float | None = None
+    min_step_time: float | None = None
+    min_stance_width: float | None = None
     path: str = ""
 
     def leg(self, side) -> Leg:
@@ -272,7 +285,8 @@ def load_robot_file(spec) -> RobotFile:
 
 def _check_robot_file(robot: RobotFile, fail) -> None:
     """What can be checked without the description (``RobotFile.check``):
-    required names, the sole, positive masses and gains, the holding mode."""
+    required names, the sole, positive masses and gains, the holding mode,
+    the step limits given."""
     for field in ("name", "floating_base", "trunk", "imu_frame"):
         if not getattr(robot, field):
             fail(field, "missing required field")
@@ -305,3 +319,10 @@ def _check_robot_file(robot: RobotFile, fail) -> None:
         fail("posture_gains.kp", "must be positive to hold by posture")
     if robot.posture.com_height < 0.0:
         fail("posture.com_height", "must not be negative")
+    for field in STEP_LIMITS:
+        value = getattr(robot, field)
+        if value is not None and not 0.0 < value < math.inf:
+            fail(field, f"must be positive and finite ({STEP_LIMITS[field]}), or null")
+    width = robot.min_stance_width
+    if width is not None and width < feet.width:
+        fail("min_stance_width", f"must be at least feet.width ({feet.width:g} m)")

@@ -25,13 +25,19 @@ from zmpwalk.systems.control.stabilizer_params import resolved_stabilizer_params
 
 @pytest.mark.parametrize(
     "excite, zmp, attitude",
-    [("ankle", False, True), ("hip", True, False), ("zmp-step", True, False)],
+    [
+        ("ankle", False, True),
+        ("hip", True, False),
+        ("zmp-step", True, False),
+        ("none", True, True),
+    ],
 )
 def test_each_test_runs_the_loop_it_exercises(excite, zmp, attitude):
     """By default the ankle test runs the attitude loop only, the hip test
-    and the ZMP step the ZMP loop only; a switch given explicitly is kept;
-    an unknown excitation, a frequency of 0 and a ZMP step that is not
-    forward within the sole's toe (0.12 m) are refused."""
+    and the ZMP step the ZMP loop only, standing still (none) both; a
+    switch given explicitly is kept; an unknown excitation, a frequency of
+    0 and a ZMP step that is not forward within the sole's toe (0.12 m)
+    are refused."""
     resolved = resolved_balance_options(BalanceOptions(excite=excite))
     assert (resolved.zmp_control, resolved.attitude_control) == (zmp, attitude)
     kept = resolved_balance_options(BalanceOptions(excite=excite, zmp_control=True))
@@ -240,3 +246,39 @@ def test_a_push_on_the_trunk(fy, falls):
     impulse = np.sum(c["push_force_y"]) * dt
     assert impulse == pytest.approx(fy * 0.1, abs=fy * dt)
     assert np.all(np.asarray(c["push_force_x"]) == 0.0)
+
+
+def test_standing_still_lasts_until_rest_after_the_last_push():
+    """excite none drives no joint and ends REST_TIME after the last push
+    (after the start without one)."""
+    from zmpwalk.diagrams.humanoid_balance import REST_TIME, excitation_end
+    from zmpwalk.systems.disturbance.push import Push
+
+    still = BalanceOptions(excite="none")
+    assert excitation_end(still) == excitation_start(still) + REST_TIME
+    pushes = [Push(time=6.0, fx=100.0), Push(time=7.0, fy=50.0, duration=0.2)]
+    pushed = BalanceOptions(excite="none", pushes=pushes)
+    assert excitation_end(pushed) == pytest.approx(7.2 + REST_TIME)
+    _, angle, _ = balance_excitation(pushed, 0.005)
+    assert np.all(angle == 0.0)
+
+
+@pytest.mark.slow
+def test_standing_still_a_push_is_survived_and_the_robot_comes_to_rest():
+    """Standing still with the full stabilizer, a 15 N s forward push (about
+    half the capture limit, 28.6 N s) is survived: the DCM estimate follows
+    the push, and the CoM is at rest (< 1 cm/s) 3 s after it."""
+    from zmpwalk.systems.disturbance.push import Push
+
+    push = Push(time=6.0, fx=150.0, duration=0.1)
+    result = simulate_balance(
+        BalanceOptions(excite="none", pushes=[push], record=False, quiet=True)
+    )
+    m, c = result.metrics, result.columns
+    assert not m["fell"] and m["final_com_speed_mps"] < 0.01
+    t = np.asarray(c["t"])
+    after = (t > 6.1) & (t < 6.5)
+    dcm = np.asarray(c["dcm_x"])[after]
+    assert dcm.max() > 0.05  # the push moved the DCM 5 cm or more
+    estimate = np.asarray(c["dcm_x_est"])[after]
+    assert np.sqrt(np.mean((estimate - dcm) ** 2)) < 0.25 * dcm.max()

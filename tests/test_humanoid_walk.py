@@ -219,3 +219,20 @@ def test_walk_diagram_names_its_systems_and_exports_its_ports(
     if generator == "convolution-online-tail":
         online = h.diagram.GetSubsystemByName("com_generator")
         assert type(online).__name__ == "ConvolutionGenerator"
+
+
+@pytest.mark.slow
+def test_dcm_estimate_tracks_the_true_com_and_dcm(two_steps):
+    """The DCM estimator, from encoders, IMU and F/T sensors only, against
+    the plant's true CoM (which carries the 2 cm trunk CoM error the model
+    lacks): the filtered CoM beats the kinematic one and is within 4 mm RMS
+    walking and standing (where the bias, learnt slowly, still drifts with
+    the ankles' load); the DCM within 1 cm walking, 5 mm standing."""
+    m = two_steps.metrics
+    kinematic = m["rms_kinematic_com_estimate_error_walking_m"]
+    assert m["rms_com_estimate_error_walking_m"] < min(kinematic, 0.004)
+    assert m["rms_com_estimate_error_standing_m"] < 0.004
+    assert m["rms_dcm_estimate_error_walking_m"] < 0.01
+    assert m["rms_dcm_estimate_error_standing_m"] < 0.005
+    for name in ("com_x_est", "dcm_y_est", "com_kin_x", "bias_x_est", "dcm_x"):
+        assert len(two_steps.columns[name]) == len(two_steps.columns["t"])

@@ -132,3 +132,48 @@ def test_unknown_robot_name():
     listing the built-in robots."""
     with pytest.raises(RobotFileError, match="humanoid, jvrc1"):
         load_robot_file("hrp4")
+
+
+@pytest.mark.parametrize(
+    "line, field",
+    [
+        ("max_step_length: -0.3", "max_step_length"),
+        ("max_step_length: .inf", "max_step_length"),
+        ("min_step_time: 0.0", "min_step_time"),
+        ("min_step_time: .nan", "min_step_time"),
+        ("min_stance_width: -0.2", "min_stance_width"),
+        ("min_stance_width: 0.1", "min_stance_width"),  # below the 0.14 m sole
+    ],
+)
+def test_bad_step_limits_are_refused(tmp_path, line, field):
+    """A step limit that is not positive and finite, or a min stance width
+    narrower than the soles, is refused as the file is loaded, in one line
+    naming the field."""
+    path = _write(tmp_path, renamed_robot_yaml() + line + "\n")
+    with pytest.raises(RobotFileError) as info:
+        load_robot_file(str(path))
+    assert info.value.field == field
+    assert "\n" not in str(info.value)
+    assert str(info.value).startswith(f"{path}: field '{field}': must ")
+
+
+def test_step_limits_are_optional(tmp_path):
+    """Robot files without the step limits (the built-in ones), or with them
+    null, load with None (derived); given, they load as given."""
+    text = renamed_robot_yaml()
+    assert load_robot_file("jvrc1").max_step_length is None
+    assert "max_step_length" not in text
+    cases = {
+        "": (None, None, None),
+        "max_step_length: null\n": (None, None, None),
+        "max_step_length: 0.35\nmin_step_time: 0.5\nmin_stance_width: 0.16\n": (
+            0.35,
+            0.5,
+            0.16,
+        ),
+    }
+    for extra, values in cases.items():
+        robot = load_robot_file(str(_write(tmp_path, text + extra)))
+        assert (robot.max_step_length, robot.min_step_time, robot.min_stance_width) == (
+            values
+        )

@@ -68,3 +68,44 @@ def test_bad_robot_file_exits_2_in_one_line(tmp_path, capsys, command):
         f"error: {path}: field 'right_leg.knee': no joint named 'right_kne' "
         "in the description"
     )
+
+
+def test_report_prints_the_capture_limits():
+    """With the humanoid's CaptureLimits the report prints its step limits
+    and one line starting ``capture limit`` per limit, each with the
+    impulse CaptureLimits gives: standing forward 28.6 N s for a 0.1 s push
+    (1.18 x 58 kg x 3.47 1/s x 0.12 m), backward, lateral, and 1, 2 and
+    any number of steps forward and backward."""
+    from zmpwalk.models.capture_limits import DeriveCaptureLimits
+
+    figures = DeriveRobotFigures("humanoid")
+    limits = DeriveCaptureLimits("humanoid", figures=figures)
+    text = robot_report(figures, period=0.005, limits=limits)
+    lines = [line for line in text.splitlines() if line.startswith("capture limit")]
+    assert len(lines) == len(limits.limits) == 9
+    assert lines[0].startswith("capture limit standing forward    28.6 N s (0.1 s")
+    names = {0: "standing", 1: "1-step", 2: "2-step", float("inf"): "N-step"}
+    for line, limit in zip(lines, limits.limits):
+        assert line.startswith(f"capture limit {names[limit.steps]} {limit.direction}")
+        assert f" {limit.impulse:.1f} N s (" in line
+    for field, unit in (("max step length", "m"), ("min step time", "s")):
+        assert f"  {field:<20} " in text and f"{unit} (derived: " in text
+    assert "capture limit standing lateral    39.3 N s" in text
+    assert robot_report(figures, period=0.005).count("capture limit") == 0
+
+
+def test_robot_prints_the_capture_limits_of_jvrc1(tmp_path, capsys):
+    """zmpwalk robot jvrc1 prints its own limits: its sole reaches 0.150 m
+    ahead of the CoM and 0.075 m behind, so the backward standing limit is
+    half the forward one."""
+    assert main(["robot", "jvrc1", "--out", str(tmp_path / "r")]) == 0
+    plt.close("all")
+    out = capsys.readouterr().out
+    forward, backward = (
+        float(line.split()[4])
+        for name in ("forward", "backward")
+        for line in out.splitlines()
+        if line.startswith(f"capture limit standing {name} ")
+    )
+    assert backward == pytest.approx(forward / 2, abs=0.1)
+    assert "edge 0.150 m from it" in out and "edge 0.075 m from it" in out

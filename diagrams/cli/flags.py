@@ -55,6 +55,7 @@ BALANCE_FIGURES = {
     "ankle": ("amplitude_deg", "frequency_hz"),
     "hip": ("amplitude_deg", "frequency_hz"),
     "zmp-step": ("amplitude_m",),
+    "none": (),
 }
 _FIGURES = sorted({f for fields in BALANCE_FIGURES.values() for f in fields})
 

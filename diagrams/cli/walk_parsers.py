@@ -96,6 +96,8 @@ def add_balance_command(subcommands):
         "zmp-step": "the reference ZMP steps forward by --amplitude-m and "
         f"holds for {hold:g} s (the options' cycles / frequency_hz), the "
         "posture unchanged, with the ZMP loop: it must move the ZMP there",
+        "none": "the robot stands still with both loops for its --push(es), "
+        "and 3 s after the last",
     }
     balance = subcommands.add_parser(
         "balance",

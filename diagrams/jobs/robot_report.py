@@ -1,10 +1,20 @@
 """The design report of a humanoid from its robot file (``zmpwalk robot``):
-what zmpwalk derives from its model, and a picture of it in its walking
-posture with the sole rectangles and the CoM."""
+what zmpwalk derives from its model, its step and capture limits, and a
+picture of it in its walking posture with the sole rectangles and the CoM."""
+
+import math
 
 import numpy as np
 
 from zmpwalk.diagrams.options import DEFAULT_SCENARIOS
+from zmpwalk.models.capture_limits import (
+    MIN_JERK_PEAK_RATE,
+    STANCE_CLEARANCE,
+    STEP_REACH_MARGIN,
+    SWING_FOOT_SPEED,
+    CaptureLimits,
+    DeriveCaptureLimits,
+)
 from zmpwalk.models.humanoid import MakeKinematicHumanoid
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_figures import DeriveRobotFigures, RobotFigures
@@ -20,10 +30,12 @@ def walk_period() -> float:
     return load_scenario(DEFAULT_SCENARIOS["humanoid"]).dt
 
 
-def robot_report(figures: RobotFigures, params=None, *, period) -> str:
+def robot_report(figures: RobotFigures, params=None, *, period, limits=None) -> str:
     """The report's text: mass, CoM height, sole, pendulum figures, the ZMP
     loop's poles (designed with ``params``, StabilizerParams() if None, at
-    the control ``period``, s), the frequency ratio and the joint map."""
+    the control ``period``, s), the frequency ratio and the joint map; with
+    ``limits`` (CaptureLimits), the step limits and the ``capture limit``
+    lines (``capture_limit_lines``)."""
     f = figures
     lines = [
         f"robot {f.name}",
@@ -77,7 +89,57 @@ def robot_report(figures: RobotFigures, params=None, *, period) -> str:
                 f"    {side:<5} {role:<11} {f.joint_map[side][role]:<16} "
                 f"{f.leg_signs[side][i]:+.0f}  [{lower[i]:.3f}, {upper[i]:.3f}]"
             )
+    if limits is not None:
+        lines += capture_limit_lines(limits, f.sole.width)
     return "\n".join(lines)
+
+
+def _steps_name(steps) -> str:
+    if steps == 0:
+        return "standing"
+    return "N-step" if math.isinf(steps) else f"{steps}-step"
+
+
+def capture_limit_lines(limits: CaptureLimits, sole_width) -> list:
+    """The step limits (robot file's or derived, and how) and one line per
+    capture limit, each starting with ``capture limit``: the largest impulse
+    (N s) and the DCM reach (m) of each direction and step count."""
+    steps, T = limits.step_limits, limits.push_duration
+    how = {
+        "max_step_length": f"{STEP_REACH_MARGIN:g} of the straight legs' "
+        f"{steps.straight_stride:.3f} m stride",
+        "min_step_time": f"a minimum-jerk swing of {steps.max_step_length:.3f} m "
+        f"peaking at {SWING_FOOT_SPEED:g} m/s, {MIN_JERK_PEAK_RATE:g} D / T",
+        "min_stance_width": f"the sole's {sole_width:.3f} m width plus "
+        f"{STANCE_CLEARANCE:.3f} m",
+    }
+
+    def source(field):
+        return f"derived: {how[field]}" if field in steps.derived else "robot file"
+
+    lines = [
+        f"  max step length      {steps.max_step_length:.3f} m "
+        f"({source('max_step_length')})",
+        f"  min step time        {steps.min_step_time:.3f} s "
+        f"({source('min_step_time')})",
+        f"  min stance width     {steps.min_stance_width:.3f} m "
+        f"({source('min_stance_width')})",
+    ]
+    xi0 = ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in limits.xi0)  # no -0.000
+    for limit in limits.limits:
+        name = f"capture limit {_steps_name(limit.steps)} {limit.direction}"
+        if limit.steps == 0:
+            detail = (
+                f"{T:g} s push, xi0 ({xi0}) m, edge {limit.reach:.3f} m from it, "
+                f"omega {limits.omega:.3f} 1/s"
+            )
+        else:
+            detail = (
+                f"{T:g} s push, reach {limit.reach:.3f} m with steps of "
+                f"{steps.max_step_length:.3f} m every {limits.step_time:.3f} s"
+            )
+        lines.append(f"{name:<32} {limit.impulse:5.1f} N s ({detail})")
+    return lines
 
 
 def robot_figure(robot, figures: RobotFigures):
@@ -127,8 +189,10 @@ def robot_figure(robot, figures: RobotFigures):
 
 def design_report(robot):
     """(text, figure) of ``robot`` (RobotFile, built-in name or path), its
-    stabilizer designed for the default walk (``walk_period``)."""
+    stabilizer designed for the default walk (``walk_period``) and its
+    capture limits for a 0.1 s push (``DeriveCaptureLimits``)."""
     robot = load_robot_file(robot)
     figures = DeriveRobotFigures(robot)
-    text = robot_report(figures, period=walk_period())
+    limits = DeriveCaptureLimits(robot, figures=figures)
+    text = robot_report(figures, period=walk_period(), limits=limits)
     return text, robot_figure(robot, figures)

@@ -60,9 +60,9 @@ def balance_result(h, run) -> WalkResult:
     metrics.update(
         {
             "excite": options.excite,
-            # The step test drives no joint: no angle.
+            # The step test and none drive no joint: no angle.
             "amplitude_deg": None
-            if options.excite == "zmp-step"
+            if options.excite in ("zmp-step", "none")
             else float(options.amplitude_deg),
             "frequency_hz": float(options.frequency_hz),
             "cycles": float(options.cycles),
@@ -86,7 +86,9 @@ def balance_result(h, run) -> WalkResult:
     running = stabilizer_on(options)["zmp_control"]
     metrics.update(design_metrics(h.loop.design, running))
     stabilizer = "on" if options.stabilizer else "off"
-    if options.excite == "zmp-step":
+    if options.excite == "none":
+        title = f"standing, stabilizer {stabilizer}"
+    elif options.excite == "zmp-step":
         title = (
             f"{options.amplitude_m * 100:g} cm step of the reference ZMP, "
             f"stabilizer {stabilizer}"

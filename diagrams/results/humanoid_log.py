@@ -25,6 +25,7 @@ from zmpwalk.systems.planning.contact_schedule import (
     STAND,
     ContactScheduleVector,
 )
+from zmpwalk.systems.sensors.dcm_estimator import ESTIMATE_FIELDS
 
 # The leg joints' columns are named by side and role, whatever the robot's
 # own joint names.
@@ -126,6 +127,7 @@ def columns_and_metrics(h, run, time_offset, window=None):
         for i, name in enumerate(LEG_JOINT_NAMES):
             if "ankle" in name or "hip_roll" in name or "hip_pitch" in name:
                 columns[f"delta_{name}"] = correction[i]
+    columns.update(dcm_estimate_columns(h, logs, com, com_v))
     columns["phase"] = phases
     in_contact = ~np.isnan(margin)
     inside = margin[in_contact] >= 0.0
@@ -159,12 +161,54 @@ def columns_and_metrics(h, run, time_offset, window=None):
         if after.any()
         else None,
         "rms_ankle_correction_walking_deg": _rms_ankle_correction(logs, walking),
+        **dcm_estimate_metrics(columns, walking, "walking"),
+        **dcm_estimate_metrics(columns, standing, "standing"),
         "final_com_speed_mps": float(np.linalg.norm(com_v[-1, :2])),
         "simulated_time_s": float(simulated),
         "wall_time_s": float(wall),
         "realtime_factor": float(simulated / wall) if wall > 0 else None,
     }
     return columns, metrics
+
+
+def dcm_estimate_columns(h, logs, com, com_v) -> dict:
+    """The DCM estimator's log columns (``dcm_estimator.ESTIMATE_FIELDS``
+    with ``_est``; the kinematic CoM as ``com_kin_x``, ``com_kin_y``) and the
+    true DCM of the plant, ``dcm_x``, ``dcm_y``; none without an estimator."""
+    if "dcm_estimate" not in logs:
+        return {}
+    data = logs["dcm_estimate"].data()
+    names = {f"kinematic_com_{a}": f"com_kin_{a}" for a in "xy"}
+    columns = {names.get(f, f"{f}_est"): data[i] for i, f in enumerate(ESTIMATE_FIELDS)}
+    dcm = com[:, :2] + com_v[:, :2] / h.loop.dcm_estimator.omega
+    columns["dcm_x"], columns["dcm_y"] = dcm[:, 0], dcm[:, 1]
+    columns["com_vy"] = com_v[:, 1]
+    return columns
+
+
+def dcm_estimate_metrics(columns, rows, name) -> dict:
+    """RMS (m, over ``rows``, a bool mask) of the horizontal distance of the
+    estimated CoM, the kinematic CoM and the estimated DCM to the plant's
+    true ones; None without an estimator or rows."""
+    keys = ("com", "kinematic_com", "dcm")
+    out = {f"rms_{k}_estimate_error_{name}_m": None for k in keys}
+    if "dcm_x_est" not in columns or not rows.any():
+        return out
+    true = {"com": ("com_x", "com_y"), "dcm": ("dcm_x", "dcm_y")}
+    true["kinematic_com"] = true["com"]
+    estimate = {
+        "com": ("com_x_est", "com_y_est"),
+        "kinematic_com": ("com_kin_x", "com_kin_y"),
+        "dcm": ("dcm_x_est", "dcm_y_est"),
+    }
+    for k in keys:
+        error = np.array(
+            [columns[e][rows] - columns[t][rows] for e, t in zip(estimate[k], true[k])]
+        )
+        out[f"rms_{k}_estimate_error_{name}_m"] = float(
+            np.sqrt(np.mean(np.sum(error**2, axis=0)))
+        )
+    return out
 
 
 def _rms_ankle_correction(logs, walking) -> float | None:
