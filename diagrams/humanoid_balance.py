@@ -70,6 +70,10 @@ REST_TIME = 3.0
 # 1.02 s and 8.8 cm; designed on one bushing, 0.82 s, 12 cm and a margin of
 # 0.1 mm, the ZMP at the heel.
 STANDING_REFERENCE_LEAN_WEIGHT = 10.0
+# rad, the standing tests' hip limit: the attitude test's hips follow its
+# 5 deg ankle excitation (the walk's 0.01 rad is for pushes:
+# ``StabilizerParams.hip_limit``).
+STANDING_HIP_LIMIT = 0.15
 
 
 @dataclasses.dataclass
@@ -98,8 +102,9 @@ class BalanceOptions(HumanoidLoopOptions):
             for the ankle test and none).
         stabilizer_params: by default the standing design: the robot's own
             standing attitude bandwidth (None:
-            ``stabilizer_params.resolved_stabilizer_params``), the ZMP loop
-            on both bushings with STANDING_REFERENCE_LEAN_WEIGHT.
+            ``stabilizer_params.resolved_stabilizer_params``), the hips to
+            STANDING_HIP_LIMIT, the ZMP loop on both bushings with
+            STANDING_REFERENCE_LEAN_WEIGHT.
     """
 
     com_offset: list[float] = dataclasses.field(default_factory=lambda: [0.0, 0.0])
@@ -116,6 +121,7 @@ class BalanceOptions(HumanoidLoopOptions):
     stabilizer_params: StabilizerParams = dataclasses.field(
         default_factory=lambda: StabilizerParams(
             attitude_bandwidth=None,
+            hip_limit=STANDING_HIP_LIMIT,
             reference_lean_weight=STANDING_REFERENCE_LEAN_WEIGHT,
             support_bushings=2,
         )

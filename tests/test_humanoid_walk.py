@@ -236,3 +236,24 @@ def test_dcm_estimate_tracks_the_true_com_and_dcm(two_steps):
     assert m["rms_dcm_estimate_error_standing_m"] < 0.005
     for name in ("com_x_est", "dcm_y_est", "com_kin_x", "bias_x_est", "dcm_x"):
         assert len(two_steps.columns[name]) == len(two_steps.columns["t"])
+
+
+@pytest.mark.slow
+def test_the_stabilizer_does_not_make_a_push_worse():
+    """The default walk pushed forward with 150 N for 0.1 s at 8.5 s (15 N s,
+    the left foot standing): without the stabilizer it falls; with it (the
+    hips limited to 0.01 rad, StabilizerParams.hip_limit) it completes every
+    step."""
+    from zmpwalk.systems.disturbance.push import Push
+
+    scenario = load_scenario("kaynov-ten-steps")
+    push = [Push(time=8.5, fx=150.0, duration=0.1)]
+    runs = {
+        on: simulate_humanoid_walk(
+            scenario,
+            HumanoidWalkOptions(stabilizer=on, pushes=push, record=False, quiet=True),
+        ).metrics
+        for on in (True, False)
+    }
+    assert not runs[True]["fell"] and runs[True]["steps_completed"] == 11
+    assert runs[False]["fell"]

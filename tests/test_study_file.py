@@ -84,6 +84,10 @@ def test_builtin_studies_load():
             "parameters: {random: {distributions: {payload: !Unif {min: 0}}}}",
             "field 'parameters.random.distributions.payload'",
         ),
+        (
+            "parameters: {cases: {off: {stabilizer: false}}}",
+            "field 'parameters.cases.False': a case's name must be text",
+        ),
         ("margin: {parameter: payload, low: 1, high: 0, tolerance: 1}", "margin.high"),
         ("margin: {parameter: payload, low: 0, high: 1}", "margin.tolerance"),
         ("[1, 2]", "expected a mapping"),

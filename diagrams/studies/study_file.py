@@ -246,6 +246,9 @@ def _check(study: Study, source: str) -> None:
     for name, value in study.parameters.grid.items():
         if isinstance(value, list) and not value:
             fail(f"parameters.grid.{name}", "empty list of values")
+    for name in study.parameters.cases:
+        if not isinstance(name, str):  # YAML reads off, no, on, yes as switches
+            fail(f"parameters.cases.{name}", "a case's name must be text: quote it")
     margin = study.margin
     if margin is not None:
         if not margin.parameter:

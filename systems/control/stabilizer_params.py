@@ -53,7 +53,16 @@ class StabilizerParams:
     measurement_noise: float = 1e-1
     attitude_bandwidth: float | None = 20.0
     ankle_limit: float = 0.15
-    hip_limit: float = 0.15
+    # rad. Walking, the hip loop's corrections stay below 0.005 rad (the
+    # default walk 0.0045, JVRC-1's 0.0052). A push tilts the whole robot,
+    # and the rate law integrates that tilt into the hips until they
+    # saturate (0.15 rad before: the pushed walk's hips sat at the limit),
+    # turning the trunk against the recovery. At 0.01 rad the four-step
+    # walk survives at each of 8 push phases at least the forward push it
+    # survives without the stabilizer, 16.9-27.5 N s against 8.1-23.8
+    # (0.03 rad: 5.6 N s at one phase). The standing tests keep 0.15
+    # (BalanceOptions): their attitude test follows a 5 deg excitation.
+    hip_limit: float = 0.01
     foot_share: str = "full"
     support_bushings: int = 1
 
