@@ -3,11 +3,14 @@
 # (balance --excite none), with the full stabilizer and without it, to set
 # against the capture limit `zmpwalk robot humanoid` prints
 # (models/capture_limits.py). The push lands at 6 s, 1 s after the
-# attitude loop has levelled the trunk.
+# attitude loop has levelled the trunk. The hips are limited as the walk's
+# (0.01 rad): the static tests' 0.15 rad, for Kaynov's attitude test, lets
+# the hip loop turn the trunk against the recovery (20.0 N s against 20.6).
 job:
   command: balance
   options:
     excite: none
+    stabilizer_params: {hip_limit: 0.01}
     pushes:
       - {time: 6.0, fx: 0.0, fy: 0.0, duration: 0.1}
   log: true
