@@ -82,3 +82,27 @@ def test_distributions_title_the_fall_rate():
     counts = [p.get_height() for p in ax.patches]
     assert sum(counts) == 3
     plt.close(figure)
+
+
+def test_margin_against_a_switch_is_points_on_named_ticks():
+    """Against a switch (the stabilizer off and on) the margins are two
+    unjoined points at ticks named False and True."""
+    margins = pd.DataFrame(
+        {
+            "stabilizer": [True, False],
+            "parameter": ["f"] * 2,
+            "margin": [0.18, 0.10],
+            "bounded": [True, True],
+            "low": [0.18, 0.10],
+            "high": [0.19, 0.11],
+            "runs": [8, 8],
+        }
+    )
+    figure = margin_curves(margins, "stabilizer")
+    ax = figure.axes[0]
+    (points,) = [m for m in ax.lines if m.get_marker() == "o"]
+    assert points.get_linestyle() == "None"
+    np.testing.assert_allclose(points.get_xdata(), [0, 1])
+    np.testing.assert_allclose(points.get_ydata(), [0.10, 0.18])
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["False", "True"]
+    plt.close(figure)

@@ -54,13 +54,20 @@ def margin_curves(margins, x: str, title: str = "", scale: float = 1.0, unit="")
         if c not in (x, *MARGIN_COLUMNS) and margins[c].nunique(dropna=False) > 1
     ]
     figure, ax = plt.subplots(figsize=(7, 4))
+    # A switch or a name on the x axis: its values as ticks, points unjoined.
+    categories = None
+    if margins[x].dtype == bool or not np.issubdtype(margins[x].dtype, np.number):
+        categories = sorted(margins[x].unique(), key=str)
+        margins = margins.assign(**{x: margins[x].map(categories.index)})
+        ax.set_xticks(range(len(categories)), [_label(v) for v in categories])
     groups = margins.groupby(others, sort=False) if others else [((), margins)]
     for name, group in groups:
         group = group.sort_values(x)
         name = name if isinstance(name, tuple) else (name,)
         label = ", ".join(f"{c} = {_label(v)}" for c, v in zip(others, name))
         values = group["margin"].astype(float).fillna(0.0) * scale
-        (line,) = ax.plot(group[x], values, "o-", label=label or None)
+        style = "o" if categories else "o-"
+        (line,) = ax.plot(group[x], values, style, ms=9, label=label or None)
         open_end = ~group["bounded"].astype(bool)
         ax.plot(
             group[x][open_end],
