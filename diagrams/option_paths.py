@@ -16,6 +16,7 @@ import yaml
 from pydrake.common.yaml import yaml_dump, yaml_load, yaml_load_typed
 
 from zmpwalk.diagrams.options import OptionsError, check_options, options_text
+from zmpwalk.yaml_file import one_line
 
 _PATH = re.compile(r"^[A-Za-z_]\w*(\[\d+\])*(\.[A-Za-z_]\w*(\[\d+\])*)*$")
 SCENARIO_PREFIX = "scenario."
@@ -80,7 +81,7 @@ def parse_setting(text: str) -> tuple[str, object]:
     try:
         return path, yaml.safe_load(value)
     except yaml.YAMLError as e:
-        reason = " ".join(str(e).split())
+        reason = one_line(e)
         raise OptionsError(f"--set {text}: the value is not YAML: {reason}") from None
 
 
@@ -101,7 +102,7 @@ def with_setting(options, path: str, value, source: str):
     try:
         typed = yaml_load_typed(schema=type(options), data=yaml_dump(raw))
     except (RuntimeError, ValueError) as e:  # Drake's typed loader
-        reason = " ".join(str(e).split())
+        reason = one_line(e)
         raise OptionsError(f"{source}: '{path}': {reason}") from None
     check_options(typed, source)
     return typed

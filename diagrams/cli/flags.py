@@ -41,12 +41,14 @@ from zmpwalk.diagrams.options import (
 )
 from zmpwalk.diagrams.results.folders import RESULTS_ROOT, results_folder_name
 from zmpwalk.systems.planning.scenario import (
+    ScenarioError,
     load_scenario,
     parse_scenario,
     require_feet_apart,
     require_sagittal,
     resolve_scenario_path,
 )
+from zmpwalk.yaml_file import read_text
 
 HUMANOID, PLANAR = "humanoid", "planar10"  # the walk's robot kinds
 # The balance flags of each test's figures, always in the folder's name; the
@@ -243,9 +245,11 @@ def walk_scenario(args):
     ``--set scenario.FIELD=VALUE`` settings, checked for the robot."""
     name = args.scenario or DEFAULT_SCENARIOS[robot_kind(args)]
     settings = [s for s in args.set or () if s[0].startswith(SCENARIO_PREFIX)]
-    scenario = load_scenario(name)
+    file = resolve_scenario_path(name)
+    text = read_text(file, ScenarioError)
+    scenario = parse_scenario(text, str(file))  # the file itself is checked first
     if settings:
-        raw = yaml_load(data=resolve_scenario_path(name).read_text())
+        raw = yaml_load(data=text)
         for path, value, _ in settings:
             set_in_yaml(raw, parse_path(path)[1:], value)
         texts = " ".join(f"--set {text}" for _, _, text in settings)

@@ -190,24 +190,21 @@ def dcm_estimate_metrics(columns, rows, name) -> dict:
     """RMS (m, over ``rows``, a bool mask) of the horizontal distance of the
     estimated CoM, the kinematic CoM and the estimated DCM to the plant's
     true ones; None without an estimator or rows."""
-    keys = ("com", "kinematic_com", "dcm")
-    out = {f"rms_{k}_estimate_error_{name}_m": None for k in keys}
-    if "dcm_x_est" not in columns or not rows.any():
-        return out
-    true = {"com": ("com_x", "com_y"), "dcm": ("dcm_x", "dcm_y")}
-    true["kinematic_com"] = true["com"]
-    estimate = {
-        "com": ("com_x_est", "com_y_est"),
-        "kinematic_com": ("com_kin_x", "com_kin_y"),
-        "dcm": ("dcm_x_est", "dcm_y_est"),
+    pairs = {  # key: (estimate, truth) columns, {} the axis
+        "com": ("com_{}_est", "com_{}"),
+        "kinematic_com": ("com_kin_{}", "com_{}"),
+        "dcm": ("dcm_{}_est", "dcm_{}"),
     }
-    for k in keys:
-        error = np.array(
-            [columns[e][rows] - columns[t][rows] for e, t in zip(estimate[k], true[k])]
-        )
-        out[f"rms_{k}_estimate_error_{name}_m"] = float(
-            np.sqrt(np.mean(np.sum(error**2, axis=0)))
-        )
+    out = {}
+    for key, (estimate, truth) in pairs.items():
+        value = None
+        if "dcm_x_est" in columns and rows.any():
+            ex, ey = (
+                columns[estimate.format(a)][rows] - columns[truth.format(a)][rows]
+                for a in "xy"
+            )
+            value = float(np.sqrt(np.mean(ex**2 + ey**2)))
+        out[f"rms_{key}_estimate_error_{name}_m"] = value
     return out
 
 

@@ -18,6 +18,7 @@ from zmpwalk.diagrams.results.painter import LazyFigures
 from zmpwalk.diagrams.results.walk_metrics import (
     accel_jumps,
     feet_distance,
+    rms,
     support_margin_metrics,
     zmp_tracking_metrics,
 )
@@ -97,10 +98,6 @@ def _kinematics(plant, feet, state, loaded):
         com[k], com_v[k] = com_and_velocity(plant, scratch)
         support[k] = support_interval(scratch, feet, loaded[k])
     return com, com_v, support
-
-
-def _rms(values) -> float | None:
-    return float(np.sqrt(np.mean(values**2))) if values.size else None
 
 
 def joint_errors(h, t, state) -> np.ndarray:
@@ -205,7 +202,7 @@ def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
         **support_margin_metrics(margin, walking),
         **zmp_tracking_metrics(zmp, zmp_ref, valid, standing, "standing"),
         **support_margin_metrics(margin, standing, "standing"),
-        "rms_ft_vs_contact_zmp_m": _rms(zmp[both] - zmp_true[both]),
+        "rms_ft_vs_contact_zmp_m": rms(zmp[both] - zmp_true[both]),
         "max_com_accel_jump_at_switch_planned": h.plan.max_accel_jump,
         "max_com_accel_jump_at_switch_simulated": float(jumps.max())
         if jumps.size
@@ -214,7 +211,7 @@ def planar_walk_result(scenario, h, logs, fall_time, simulated, times, replay):
         "multibody_zmp_rms_error_uncorrected_m": h.pattern.uncorrected_rms_error,
         "final_com_speed_mps": float(abs(com_v[-1, 0])),
         "peak_joint_torque_nm": float(np.abs(logs["joint_torque"].data()).max()),
-        "rms_joint_error_rad": _rms(errors),
+        "rms_joint_error_rad": rms(errors),
         "max_joint_error_rad": float(np.abs(errors).max()) if errors.size else None,
         "simulated_s": simulated,
         "realtime_factor": simulated / times[0],

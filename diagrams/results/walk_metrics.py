@@ -16,7 +16,8 @@ feet (``feet_distance``), not at its CoM.
 import numpy as np
 
 
-def _rms(values):
+def rms(values):
+    """The root mean square of ``values``, None if there are none."""
     return float(np.sqrt(np.mean(values**2))) if values.size else None
 
 
@@ -39,11 +40,11 @@ def zmp_tracking_metrics(zmp, zmp_ref, valid, window, suffix="walking") -> dict:
     rows = np.asarray(valid, bool) & np.asarray(window, bool)
     error = zmp[rows] - zmp_ref[rows]
     out = {
-        f"rms_zmp_error_{suffix}_m": _rms(np.linalg.norm(error, axis=1)),
+        f"rms_zmp_error_{suffix}_m": rms(np.linalg.norm(error, axis=1)),
         f"max_zmp_error_{suffix}_m": _max(np.linalg.norm(error, axis=1)),
     }
     for i, axis in enumerate("xy"[: error.shape[1]]):
-        out[f"rms_zmp_error_{suffix}_{axis}_m"] = _rms(error[:, i])
+        out[f"rms_zmp_error_{suffix}_{axis}_m"] = rms(error[:, i])
         out[f"max_zmp_error_{suffix}_{axis}_m"] = _max(np.abs(error[:, i]))
     return out
 

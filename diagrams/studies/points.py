@@ -36,6 +36,7 @@ from zmpwalk.systems.planning.scenario import (
     parse_scenario,
     resolve_scenario_path,
 )
+from zmpwalk.yaml_file import one_line
 
 CASE = "case"  # the column of the cases' labels
 
@@ -216,7 +217,7 @@ class StudyPoints:
         except ScenarioError as e:
             raise StudyError(f"{where}: {e}") from None
         except Exception as e:  # Drake's typed loader raises RuntimeError.
-            raise StudyError(f"{where}: {' '.join(str(e).split())}") from None
+            raise StudyError(f"{where}: {one_line(e)}") from None
         check_options(typed, where, StudyError)
         job = self.study.job
         label = {CASE: point[CASE]} if CASE in point else {}

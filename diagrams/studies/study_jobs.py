@@ -160,6 +160,8 @@ def run_task(spec: RunSpec) -> RunOutcome:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from zmpwalk.yaml_file import one_line
+
     start = time.perf_counter()
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
@@ -167,7 +169,7 @@ def run_task(spec: RunSpec) -> RunOutcome:
         status = "fell" if result.fell else "ok"
         metrics, files = result.metrics, _files(spec, result)
     except Exception as e:  # a Drake failure is the run's result, not a crash
-        message = " ".join(str(e).split())[:300]
+        message = one_line(e)[:300]
         status, metrics, files = f"error: {type(e).__name__}: {message}", {}, {}
     finally:
         plt.close("all")

@@ -36,6 +36,7 @@ from zmpwalk.diagrams.studies.study_table import (
     write_run,
     write_table,
 )
+from zmpwalk.yaml_file import one_line
 
 STUDY_COPY = "study.yaml"  # the study as run (study_yaml); marks a study folder
 TABLE_INTERVAL = 2.0  # s between rewrites of the table while runs finish
@@ -95,7 +96,7 @@ def connect(scheduler: str | None, workers: int | None, quiet: bool = False):
         try:
             return Client(scheduler, timeout=CONNECT_TIMEOUT), None
         except (OSError, TimeoutError, ValueError) as e:
-            message = " ".join(str(e).split())
+            message = one_line(e)
             raise StudyError(
                 f"--scheduler {scheduler}: cannot reach the scheduler: {message}"
             ) from None
@@ -154,7 +155,7 @@ class _Driver:
         try:
             return future.result()
         except Exception as e:  # a task whose workers all died (KilledWorker)
-            message = " ".join(str(e).split())[:300]
+            message = one_line(e)[:300]
             status = f"error: {type(e).__name__}: {message}"
             return RunOutcome(spec.key, status, {}, {}, 0.0, "")
 

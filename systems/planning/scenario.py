@@ -16,7 +16,7 @@ from pydrake.common.yaml import yaml_dump, yaml_load
 
 from zmpwalk.models.contact import GRAVITY
 from zmpwalk.systems.planning.footsteps import check_sides
-from zmpwalk.yaml_file import YamlFileError, check_values, load_typed
+from zmpwalk.yaml_file import YamlFileError, check_values, load_typed, read_text
 
 SCENARIO_DIR = Path(__file__).resolve().parent / "scenarios"
 
@@ -105,11 +105,7 @@ def load_scenario(path: str | Path) -> Scenario:
         ScenarioError: naming the file, the field and the reason.
     """
     path = resolve_scenario_path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ScenarioError(f"{path}: cannot read: {e.strerror}") from None
-    return parse_scenario(text, source=str(path))
+    return parse_scenario(read_text(path, ScenarioError), source=str(path))
 
 
 def resolve_builtin_path(path: str | Path, folder: Path) -> Path:

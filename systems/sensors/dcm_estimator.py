@@ -33,11 +33,13 @@ import dataclasses
 import math
 
 import numpy as np
+from pydrake.math import RigidTransform
 from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from zmpwalk.models.contact import LOADED_FOOT_FORCE
 from zmpwalk.models.humanoid import MakeKinematicHumanoid
+from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_file import SIDES, load_robot_file
 
 # The estimate port's entries, by name.
@@ -118,11 +120,12 @@ class KinematicCom:
     def __init__(self, robot):
         plant, handles = MakeKinematicHumanoid(load_robot_file(robot))
         self._plant, self._context = plant, plant.CreateDefaultContext()
-        for joint, q in zip(handles.held_joints, handles.held_positions):
-            joint.set_angle(self._context, q)
+        # The held joints at their posture, the pelvis at the origin, level;
+        # each call then overwrites the leg angles only.
+        SetHumanoidPosture(
+            plant, self._context, handles, np.zeros(12), RigidTransform()
+        )
         self._positions = plant.GetPositions(self._context)
-        start = handles.floating_joint.position_start()
-        self._positions[start : start + 7] = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
         self._legs = np.array([j.position_start() for j in handles.leg_joints])
         self._soles = [handles.foot_frame[side] for side in SIDES]
 
