@@ -36,6 +36,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.disturbance.push import Push
+from zmpwalk.systems.planning.step_adjuster import StepAdjustmentParams
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.dcm_estimator import DcmEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams
@@ -90,6 +91,9 @@ class HumanoidLoopOptions:
         dcm_estimator: DcmEstimatorParams of the CoM and DCM estimate
             (``systems/sensors/dcm_estimator.py``), updated with the
             attitude estimator.
+        step_adjustment: bool, move the next footstep online to capture the
+            DCM estimate (``systems/planning/step_adjuster.py``).
+        step_adjustment_params: StepAdjustmentParams.
     """
 
     robot: str = "humanoid"
@@ -126,6 +130,10 @@ class HumanoidLoopOptions:
     )
     dcm_estimator: DcmEstimatorParams = dataclasses.field(
         default_factory=DcmEstimatorParams
+    )
+    step_adjustment: bool = False
+    step_adjustment_params: StepAdjustmentParams = dataclasses.field(
+        default_factory=StepAdjustmentParams
     )
 
     def check(self, fail):

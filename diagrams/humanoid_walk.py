@@ -40,6 +40,8 @@ from zmpwalk.diagrams.results.humanoid_plots import walk_figure
 from zmpwalk.diagrams.results.painter import LazyFigures
 from zmpwalk.diagrams.results.replay import replay_recorder
 from zmpwalk.diagrams.results.walk_result import WalkResult
+from zmpwalk.models.capture_limits import DeriveStepLimits
+from zmpwalk.models.contact import GRAVITY
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import SIDES, load_robot_file
 from zmpwalk.systems.disturbance.push import (
@@ -47,6 +49,7 @@ from zmpwalk.systems.disturbance.push import (
     push_force_columns,
     push_metrics,
 )
+from zmpwalk.systems.kinematics.adjusted_joints import AdjustedJointPattern
 from zmpwalk.systems.kinematics.whole_body_ik import (
     HumanoidCentroidalIk,
     HumanoidPattern,
@@ -63,11 +66,15 @@ from zmpwalk.systems.planning.contact_schedule import (
     SINGLE,
     ContactSchedule,
     ContactScheduleTrajectory,
-    contact_schedule_selection,
 )
 from zmpwalk.systems.planning.scenario import Scenario, require_feet_apart
+from zmpwalk.systems.planning.step_adjuster import StepAdjuster, StepBounds
 from zmpwalk.systems.planning.swing_foot import SwingFootTrajectory
 from zmpwalk.systems.planning.zmp_reference import ZmpReference, ZmpReferenceSource
+from zmpwalk.systems.sensors.dcm_estimator import ESTIMATE_FIELDS
+
+# The share of the weight on a swing foot that makes it down early.
+TOUCHDOWN_SHARE = 0.2
 
 ONLINE_METHODS = {
     "convolution-online": dict(kind="kim", tail=False),
@@ -98,6 +105,8 @@ class HumanoidWalkOptions(HumanoidLoopOptions):
         """Refuses the values a walk can't use (``options.check_options``)."""
         super().check(fail)
         check_one_of(fail, "generator", self.generator, METHODS)
+        if self.step_adjustment and self.generator in ONLINE_METHODS:
+            fail("step_adjustment", f"needs an offline generator, not {self.generator}")
 
 
 @dataclasses.dataclass
@@ -120,7 +129,8 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
     """The pattern stage: plans the walk (``walking_pattern``) of the nominal
     ``robot`` (RobotFile) and adds the systems that publish it. Returns (the
     ZMP reference port, the contact schedule port, the CoM port, the
-    desired-state port of the leg motors, the WalkingPattern)."""
+    desired-state port of the leg motors, the WalkingPattern, the
+    HumanoidCentroidalIk of the plan)."""
     period, z_c = scenario.dt, scenario.com_height
     reference = ZmpReference.FromScenario(scenario)
     # The solves start from the posture the robot stands in.
@@ -146,7 +156,7 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
             builder.AddNamedSystem(name, TrajectorySource(trajectory)).get_output_port()
             for name, trajectory in sources.items()
         ]
-        return (*ports, pattern)
+        return (*ports, pattern, ik)
     source = builder.AddNamedSystem(
         "zmp_reference",
         ZmpReferenceSource(reference, period, n_preview, pattern.generator_zmp),
@@ -204,7 +214,74 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
         generator.get_com_output_port(),
         joints.get_output_port(),
         pattern,
+        ik,
     )
+
+
+def _selection(fields, picked) -> np.ndarray:
+    """The matrix that picks ``picked`` out of a vector of ``fields``."""
+    return np.eye(len(fields))[[fields.index(name) for name in picked]]
+
+
+def _AddStepAdjustment(builder, options, pattern, ik, figures, planned_state, period):
+    """The StepAdjuster over the plan and the AdjustedJointPattern that turns
+    its CoM and feet into joint references; returns both."""
+    robot = ik.robot_file
+    limits = DeriveStepLimits(robot, figures)
+    params = options.step_adjustment_params
+    separation = figures.foot_separation
+    max_width = params.max_stance_width
+    if max_width is None:
+        max_width = separation + 0.4 * limits.max_step_length
+    max_reach = params.max_reach
+    if max_reach is None:
+        max_reach = 0.35 * limits.max_step_length
+    feet, margin = robot.feet, 0.02
+    bounds = StepBounds(
+        max_length=limits.max_step_length,
+        max_reach=max_reach,
+        min_width=limits.min_stance_width,
+        max_width=max_width,
+        zmp_room=(
+            feet.heel - margin,
+            feet.toe - margin,
+            0.5 * (separation + feet.width) - margin,
+        ),
+        foot_lateral=0.5 * feet.width - margin,
+    )
+    plan = dict(
+        zmp=ZmpReference(pattern.schedule).Evaluate(pattern.t),
+        com=pattern.p_WCom(),
+        com_v=pattern.com_pattern.com_v,
+        feet=pattern.feet,
+    )
+    omega = np.sqrt(GRAVITY / pattern.com_height)
+    adjuster = builder.AddNamedSystem(
+        "step_adjuster",
+        StepAdjuster(
+            pattern.schedule,
+            plan,
+            omega,
+            bounds,
+            params,
+            TOUCHDOWN_SHARE * figures.mass * GRAVITY,
+            period=period,
+            start_time=standing_time(options),
+        ),
+    )
+    joints = builder.AddNamedSystem(
+        "adjusted_joint_pattern", AdjustedJointPattern(ik, pattern.motion.q, period)
+    )
+    builder.Connect(planned_state, joints.get_planned_state_input_port())
+    builder.Connect(adjuster.get_com_ref_output_port(), joints.get_com_ref_input_port())
+    for side in SIDES:
+        builder.Connect(
+            adjuster.get_foot_output_port(side), joints.get_foot_input_port(side)
+        )
+    builder.Connect(
+        adjuster.get_adjusting_output_port(), joints.get_adjusting_input_port()
+    )
+    return adjuster, joints
 
 
 def MakeHumanoidWalkDiagram(
@@ -237,9 +314,26 @@ def MakeHumanoidWalkDiagram(
     parts = AddHumanoidPlant(builder, options)
     AddPushes(builder, parts.plant, parts.robot.trunk, options.pushes)
     q0, X_WPelvis0 = figures.q_legs, figures.X_WPelvis
-    zmp_ref, schedule, com_port, desired_state, pattern = _AddWalkPattern(
+    zmp_ref, schedule, com_port, desired_state, pattern, ik = _AddWalkPattern(
         builder, scenario, options, robot, q0, X_WPelvis0
     )
+    # Where the feet are (the DCM estimator's footholds): the planned ones.
+    feet_xy = np.hstack([pattern.feet[side][:, :2] for side in SIDES])
+    footholds = builder.AddNamedSystem(
+        "footholds",
+        TrajectorySource(PiecewisePolynomial.FirstOrderHold(pattern.t, feet_xy.T)),
+    ).get_output_port()
+    adjuster = None
+    if options.step_adjustment:
+        adjuster, joints = _AddStepAdjustment(
+            builder, options, pattern, ik, figures, desired_state, period
+        )
+        zmp_ref, com_port = (
+            adjuster.get_zmp_ref_output_port(),
+            adjuster.get_com_ref_output_port(),
+        )
+        desired_state = joints.get_desired_state_output_port()
+        footholds = adjuster.get_footholds_output_port()
     imu_acceleration = builder.AddNamedSystem(
         "imu_planned_acceleration_pattern",
         TrajectorySource(
@@ -252,13 +346,6 @@ def MakeHumanoidWalkDiagram(
             PiecewisePolynomial.FirstOrderHold(pattern.t, pattern.foot_shares.T)
         ),
     )
-    footholds = builder.AddNamedSystem(
-        "footholds",
-        MatrixGain(
-            contact_schedule_selection([f"{s}_foot_{a}" for s in SIDES for a in "xy"])
-        ),
-    )
-    builder.Connect(schedule, footholds.get_input_port())
     loop = AddHumanoidLoop(
         builder,
         parts,
@@ -270,9 +357,23 @@ def MakeHumanoidWalkDiagram(
         imu_acceleration.get_output_port(),
         period=period,
         duration=pattern.schedule.duration,
-        footholds_port=footholds.get_output_port(),
+        footholds_port=footholds,
     )
     extra = {"com_ref": com_port, "schedule": schedule}
+    if adjuster is not None:
+        dcm = builder.AddNamedSystem(
+            "estimated_dcm",
+            MatrixGain(_selection(ESTIMATE_FIELDS, ("dcm_x", "dcm_y"))),
+        )
+        builder.Connect(
+            loop.dcm_estimator.get_estimate_output_port(), dcm.get_input_port()
+        )
+        builder.Connect(dcm.get_output_port(), adjuster.get_dcm_estimate_input_port())
+        builder.Connect(
+            loop.zmp.get_foot_normal_forces_output_port(),
+            adjuster.get_foot_normal_forces_input_port(),
+        )
+        extra["step_deviation"] = adjuster.get_deviation_output_port()
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref, period, extra)
     name = f"{robot.name}_walk_{scenario.name}"
     posture, duration = (q0, X_WPelvis0), pattern.schedule.duration
@@ -315,6 +416,7 @@ def simulate_humanoid_walk(
     metrics["multibody_zmp_rms_error_planned_m"] = h.pattern.rms_error
     metrics["multibody_zmp_rms_error_uncorrected_m"] = h.pattern.uncorrected_rms_error
     metrics.update(push_metrics(options.pushes, h.schedule))
+    metrics.update(_end_metrics(columns, h.pattern))
     columns.update(push_force_columns(options.pushes, columns["t"]))
     figure = partial(
         walk_figure,
@@ -333,6 +435,20 @@ def simulate_humanoid_walk(
     )
 
 
+def _end_metrics(columns, pattern) -> dict:
+    """Where the walk ended against its plan, and how far steps moved."""
+    end = pattern.p_WCom()[-1, :2]
+    out = {
+        "final_com_error_m": float(
+            np.hypot(columns["com_x"][-1] - end[0], columns["com_y"][-1] - end[1])
+        )
+    }
+    if "step_landing_x" in columns:
+        moved = np.hypot(columns["step_landing_x"], columns["step_landing_y"])
+        out["max_step_adjustment_m"] = float(moved.max())
+    return out
+
+
 def _options_metrics(scenario, options, design):
     estimator = options.attitude_estimator
     out = {
@@ -344,6 +460,7 @@ def _options_metrics(scenario, options, design):
         "com_offset_m": [float(v) for v in options.com_offset],
         "payload_kg": float(options.payload),
         "sensor_noise": bool(options.sensor_noise),
+        "step_adjustment": bool(options.step_adjustment),
         "seed": int(options.seed),
         "startup_time_s": float(estimator.alignment_delay),
         "alignment_time_s": float(estimator.alignment_time),

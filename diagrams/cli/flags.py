@@ -147,6 +147,7 @@ _FOLDER_TEXT = {
     "com_offset": tuple,
     "pushes": lambda pushes: "+".join(push_text(p) for p in pushes),
     "sensor_noise": lambda on: "on" if on else "off",
+    "step_adjustment": lambda on: "on" if on else "off",
 }
 
 

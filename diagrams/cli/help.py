@@ -233,6 +233,18 @@ def add_humanoid_noise_flags(parser, group, defaults):
         parser,
         group,
         {HUMANOID},
+        "--step-adjustment",
+        dest="step_adjustment",
+        type=on_off,
+        metavar="{on,off}",
+        help="move the next footstep online to capture the estimated DCM "
+        "(systems/planning/step_adjuster.py), default "
+        + ("on" if defaults.step_adjustment else "off"),
+    )
+    option_flag(
+        parser,
+        group,
+        {HUMANOID},
         "--seed",
         dest="seed",
         type=int,

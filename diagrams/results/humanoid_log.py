@@ -25,6 +25,7 @@ from zmpwalk.systems.planning.contact_schedule import (
     STAND,
     ContactScheduleVector,
 )
+from zmpwalk.systems.planning.step_adjuster import DEVIATION_FIELDS
 from zmpwalk.systems.sensors.dcm_estimator import ESTIMATE_FIELDS
 
 # The leg joints' columns are named by side and role, whatever the robot's
@@ -128,6 +129,11 @@ def columns_and_metrics(h, run, time_offset, window=None):
             if "ankle" in name or "hip_roll" in name or "hip_pitch" in name:
                 columns[f"delta_{name}"] = correction[i]
     columns.update(dcm_estimate_columns(h, logs, com, com_v))
+    if "step_deviation" in logs:
+        deviation = logs["step_deviation"].data()
+        columns.update(
+            {f"step_{name}": row for name, row in zip(DEVIATION_FIELDS, deviation)}
+        )
     columns["phase"] = phases
     in_contact = ~np.isnan(margin)
     inside = margin[in_contact] >= 0.0

@@ -1,0 +1,411 @@
+"""Online step adjustment: move the next footstep so the DCM is captured.
+
+The walk's plan (ZMP reference, CoM, feet, contact schedule) stays as it was
+planned; the adjuster plans the robot's *deviation* from it on the LIPM
+(``capture_step``) and adds it: the CoM request c + dc, the ZMP reference
+p + dp, and each foot's offset from its planned place.
+
+Each tick (``period``):
+
+1. the deviation advances one period on the LIPM with the ZMP offset dp;
+2. the measured DCM deviation e = xi_est - xi_planned pulls the planned one
+   dxi toward it until they differ by at most ``deadband`` (``soft_deadband``):
+   what the stabilizer can take stays with it, a push goes to the steps;
+3. the next step that may still change (its swing more than
+   ``freeze_time`` from touchdown, or the swing about to start) gets the
+   landing offset D that brings the DCM back on the plan at the end of the
+   step after it (deadbeat), or, if it is the last step, onto the ZMP of the
+   final stand; D solves an affine equation (``propagate_dcm``). The landing
+   is clipped to the step limits: at most ``max_step_length`` along x from
+   the stance foot, and laterally between ``min_stance_width`` (no crossing,
+   no swing-foot collision) and ``max_stance_width``. What a clipped step
+   leaves goes to the next one;
+4. the swing foot's offset follows the landing offset along a minimum-jerk
+   quintic re-planned from its position, velocity and acceleration (C2),
+   reaching it ``freeze_time`` before touchdown, so the sole comes down
+   still; a swing foot that touches down early stays where it is;
+5. the ZMP offset feeds the DCM back inside the support (Englsberger et
+   al. 2015): dp = m + (1 + ``zmp_gain``) (dxi - m), m the offset the plan's
+   weights of the feet give, clipped to the sole (both soles standing), so
+   the ankle takes what it can before a step does, and the DCM returns to
+   the feet when there is no step left.
+
+Timing and the number of steps are the plan's, so the contact schedule, the
+log's phase, ``steps_completed`` and the run's end stay valid. A shifted plan
+is the planned one translated, so the multibody correction, foot shares and
+compliance feed-forward of the plan hold for it while the feet keep their
+relative placement; during an adjustment they are the plan's values, off by
+the change of the feet's relative placement only.
+"""
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from zmpwalk.systems.planning.capture_step import (
+    lipm_tick,
+    propagate_dcm,
+    retarget_quintic,
+    soft_deadband,
+)
+from zmpwalk.systems.planning.contact_schedule import SINGLE, STAND
+from zmpwalk.systems.planning.zmp_reference import DeclareZmpRefOutputPort
+
+SIDES = ("right", "left")  # the order of the feet's weights and offsets
+
+# The deviation port's entries, by name.
+DEVIATION_FIELDS = (
+    "com_x",
+    "com_y",
+    "dcm_x",
+    "dcm_y",
+    "zmp_x",
+    "zmp_y",
+    "landing_x",
+    "landing_y",
+)
+
+
+@dataclasses.dataclass
+class StepAdjustmentParams:
+    """Args:
+    deadband: m, the DCM deviation left to the stabilizer: above the
+        estimate's error in an unpushed walk (at most 1.3 cm on the default
+        walk), below a push worth a step. Above it the adjuster engages and
+        follows the estimate to within ``tracking_band`` until the estimate
+        is back within half the deadband of the plan.
+    tracking_band: m.
+    freeze_time: s, before touchdown, after which a landing no longer moves.
+    zmp_gain: the DCM feedback of the ZMP offset: the deviation decays at
+        zmp_gain w.
+    max_stance_width: m, the widest lateral distance between the soles'
+        origins a step may make; None: the foot separation and 40 % of the
+        robot's max_step_length.
+    max_reach: m, how far ahead of or behind the CoM request a foot may
+        land (the swing leg's reach, with the knee bent enough to take the
+        landing); None: 35 % of the robot's max_step_length.
+    """
+
+    deadband: float = 0.03
+    tracking_band: float = 0.005
+    freeze_time: float = 0.1
+    zmp_gain: float = 1.0
+    max_stance_width: float | None = None
+    max_reach: float | None = None
+
+    def check(self, fail):
+        for name in ("deadband", "tracking_band", "freeze_time", "zmp_gain"):
+            if not getattr(self, name) >= 0.0:
+                fail(name, f"must be >= 0, got {getattr(self, name)}")
+        if self.max_stance_width is not None and not self.max_stance_width > 0.0:
+            fail("max_stance_width", f"must be > 0 m, got {self.max_stance_width}")
+
+
+@dataclasses.dataclass(frozen=True)
+class StepBounds:
+    """Where a landing may be (m): along x at most max_length from the stance
+    sole's origin and max_reach from the CoM request at touchdown (the
+    swing leg's reach); laterally from the stance sole between min_width
+    and max_width. zmp_room: m,
+    [back, front, lateral] room of the ZMP offset standing; foot_lateral:
+    m, its lateral room on one foot."""
+
+    max_length: float
+    max_reach: float
+    min_width: float
+    max_width: float
+    zmp_room: tuple
+    foot_lateral: float
+
+
+def _weights(phase, point):
+    """[right, left] weights that make ``point`` from the phase's feet."""
+    if np.allclose(point, phase.right, atol=1e-9):
+        return np.array([1.0, 0.0])
+    if np.allclose(point, phase.left, atol=1e-9):
+        return np.array([0.0, 1.0])
+    return np.array([0.5, 0.5])
+
+
+class StepAdjuster(LeafSystem):
+    """The plan plus the deviation that captures the DCM (module docstring).
+
+    .. pydrake_system::
+
+        name: StepAdjuster
+        input_ports:
+        - dcm_estimate
+        - foot_normal_forces
+        output_ports:
+        - zmp_ref
+        - com_ref
+        - right_foot
+        - left_foot
+        - footholds
+        - adjusting
+        - deviation
+
+    ``dcm_estimate`` is the DCM [x, y] (m); ``foot_normal_forces`` the
+    F/T sensors' [right, left] (N): a swing foot that carries
+    ``touchdown_force`` is down, and stays where it landed. ``zmp_ref`` [x, y] and
+    ``com_ref`` [x, y, z] (m) are the plan's plus dp and dc; ``right_foot``
+    and ``left_foot`` [x, y, z] (m) the planned feet plus their offsets;
+    ``footholds`` [right x, y, left x, y] (m) the feet's ground points (the
+    DCM estimator's input); ``adjusting`` is 1 while the deviation is not
+    zero; ``deviation`` is DEVIATION_FIELDS (m): dc, dxi, dp and the
+    next landing's offset. Outputs depend on the state and the time only.
+
+    Args:
+        schedule: the walk's ContactSchedule.
+        plan: the planned samples at ``period``: ``zmp`` (M, 2), ``com``
+            (M, 3), ``com_v`` (M, 2), ``feet`` {side: (M, 3)}.
+        omega: 1/s, sqrt(g / z_c).
+        bounds: StepBounds.
+        params: StepAdjustmentParams.
+        touchdown_force: N.
+        period: s; start_time: s, when the DCM estimate is trusted.
+    """
+
+    def __init__(
+        self,
+        schedule,
+        plan,
+        omega,
+        bounds,
+        params,
+        touchdown_force,
+        *,
+        period,
+        start_time,
+    ):
+        super().__init__()
+        self._touchdown_force = touchdown_force
+        self._schedule, self._phases = schedule, schedule.phases
+        self._omega, self._bounds, self._params = omega, bounds, params
+        self._period, self._start_time = period, start_time
+        self._zmp, self._com = plan["zmp"], plan["com"]
+        self._xi = plan["com"][:, :2] + plan["com_v"] / omega
+        self._feet = np.stack([plan["feet"][side] for side in SIDES], axis=1)
+        t = period * np.arange(len(self._zmp))
+        self._phase_of = schedule.phase_index(t)
+        self._ends = [
+            (_weights(p, p.zmp_start), _weights(p, p.zmp_end)) for p in self._phases
+        ]
+        self._last = len(t) - 1
+        # [dc, dxi, dp, rest right, rest left, swing p, v, a, landing] (2
+        # each), engaged, the sample they are of: an output reads the plan
+        # at that sample, so outputs read between a tick's updates match.
+        self._state = self.DeclareDiscreteState(20)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
+        self._dcm_port = self.DeclareVectorInputPort("dcm_estimate", 2)
+        self._forces_port = self.DeclareVectorInputPort("foot_normal_forces", 2)
+        ticket = {self.time_ticket(), self.xd_ticket()}
+        self._zmp_port = DeclareZmpRefOutputPort(self, self._CalcZmp, ticket)
+        declare = self.DeclareVectorOutputPort
+        self._com_port = declare("com_ref", BasicVector(3), self._CalcCom, ticket)
+        self._foot_ports = {
+            side: declare(f"{side}_foot", BasicVector(3), self._FootCalc(i), ticket)
+            for i, side in enumerate(SIDES)
+        }
+        self._footholds_port = declare(
+            "footholds", BasicVector(4), self._CalcFootholds, ticket
+        )
+        self._adjusting_port = declare(
+            "adjusting", BasicVector(1), self._CalcAdjusting, ticket
+        )
+        self._deviation_port = declare(
+            "deviation", BasicVector(len(DEVIATION_FIELDS)), self._CalcDeviation, ticket
+        )
+
+    def get_dcm_estimate_input_port(self):
+        return self._dcm_port
+
+    def get_foot_normal_forces_input_port(self):
+        return self._forces_port
+
+    def get_zmp_ref_output_port(self):
+        return self._zmp_port
+
+    def get_com_ref_output_port(self):
+        return self._com_port
+
+    def get_foot_output_port(self, side):
+        return self._foot_ports[side]
+
+    def get_footholds_output_port(self):
+        return self._footholds_port
+
+    def get_adjusting_output_port(self):
+        return self._adjusting_port
+
+    def get_deviation_output_port(self):
+        return self._deviation_port
+
+    # Outputs -------------------------------------------------------------
+    def _sample(self, context):
+        """(the sample index the state is of, the state)."""
+        s = context.get_discrete_state(self._state).get_value()
+        return int(s[19]), s
+
+    def _CalcZmp(self, context, output):
+        k, s = self._sample(context)
+        output.SetFromVector(self._zmp[k] + s[4:6])
+
+    def _CalcCom(self, context, output):
+        k, s = self._sample(context)
+        com = self._com[k].copy()
+        com[:2] += s[0:2]
+        output.SetFromVector(com)
+
+    def _foot_offsets(self, k, s):
+        offsets = s[6:10].reshape(2, 2).copy()
+        phase = self._phases[self._phase_of[k]]
+        if phase.kind == SINGLE:
+            offsets[SIDES.index(phase.swing)] = s[10:12]
+        return offsets
+
+    def _FootCalc(self, i):
+        def calc(context, output):
+            k, s = self._sample(context)
+            foot = self._feet[k, i].copy()
+            foot[:2] += self._foot_offsets(k, s)[i]
+            output.SetFromVector(foot)
+
+        return calc
+
+    def _CalcFootholds(self, context, output):
+        k, s = self._sample(context)
+        output.SetFromVector((self._feet[k, :, :2] + self._foot_offsets(k, s)).ravel())
+
+    def _CalcAdjusting(self, context, output):
+        _, s = self._sample(context)
+        output.SetAtIndex(0, float(np.any(s[:19] != 0.0)))
+
+    def _CalcDeviation(self, context, output):
+        _, s = self._sample(context)
+        output.SetFromVector(np.concatenate([s[0:6], s[16:18]]))
+
+    # Update --------------------------------------------------------------
+    def _Update(self, context, discrete_state):
+        k = min(int(round(context.get_time() / self._period)), self._last)
+        if k == 0:
+            return
+        s = context.get_discrete_state(self._state).get_value().copy()
+        s[19] = k
+        dc, dxi, dp = s[0:2], s[2:4], s[4:6]
+        rest = s[6:10].reshape(2, 2)
+        swing, landing, engaged = s[10:16].reshape(3, 2), s[16:18], s[18:19]
+        dc[:], dxi[:] = lipm_tick(dc, dxi, dp, self._omega, self._period)
+        i_before, i = self._phase_of[k - 1], self._phase_of[k]
+        phase = self._phases[i]
+        if i != i_before:
+            before = self._phases[i_before]
+            if before.kind == SINGLE:  # touchdown
+                rest[SIDES.index(before.swing)] = landing
+                swing[:] = 0.0
+            if phase.kind == SINGLE:  # lift-off
+                swing[0] = rest[SIDES.index(phase.swing)]
+        t = k * self._period
+        if t >= self._start_time:
+            error = self._dcm_port.Eval(context) - self._xi[k - 1]
+            band = self._params.deadband
+            if engaged[0] and np.hypot(*error) < 0.5 * band:
+                engaged[0] = 0.0
+            elif np.hypot(*(error - dxi)) > band:
+                engaged[0] = 1.0
+            if engaged[0]:
+                band = self._params.tracking_band
+            dxi[:] = soft_deadband(error, dxi, band)
+        dp[:] = self._zmp_offset(i, t, dxi, rest)
+        step = self._next_step(i, t)
+        if step is not None:
+            landing[:] = self._landing(step, i, t, dc, dxi, dp, rest)
+        if phase.kind == SINGLE:
+            forces = self._forces_port.Eval(context)
+            if forces[SIDES.index(phase.swing)] > self._touchdown_force:
+                # Down early (the stance sole tipped): it stays where it is.
+                landing[:] = swing[0]
+                swing[1:] = 0.0
+            remaining = phase.t_end - self._params.freeze_time - (t - self._period)
+            swing[:] = retarget_quintic(*swing, landing, remaining, self._period)
+        if np.abs(s[:19]).max() < 2e-4:
+            s[:19] = 0.0  # back on the plan
+        discrete_state.get_mutable_vector(self._state).SetFromVector(s)
+
+    def _zmp_offset(self, i, t, dxi, rest):
+        """dp now: the feet's offsets weighted as the plan weighs the feet."""
+        phase = self._phases[i]
+        w0, w1 = self._ends[i]
+        progress = min(max((t - phase.t_start) / phase.duration, 0.0), 1.0)
+        dp = ((1.0 - progress) * w0 + progress * w1) @ rest
+        back, front, lateral = self._bounds.zmp_room
+        if phase.kind != STAND:
+            lateral = self._bounds.foot_lateral
+        feedback = (1.0 + self._params.zmp_gain) * (dxi - dp)
+        return dp + np.clip(feedback, [-back, -lateral], [front, lateral])
+
+    def _next_step(self, i, t):
+        """The index of the step whose landing may still move, or None."""
+        phase = self._phases[i]
+        if phase.kind == SINGLE:
+            return i if phase.t_end - t > self._params.freeze_time else None
+        if phase.kind != STAND and i + 1 < len(self._phases):
+            if self._phases[i + 1].kind == SINGLE:
+                return i + 1
+        return None
+
+    def _landing(self, j, i, t, dc, dxi, dp, rest):
+        """The landing offset D of step ``j`` (now in phase ``i`` at ``t``,
+        the ZMP offset ``dp``) that captures dxi, clipped to the step
+        bounds. The ZMP offset now holds to the end of this phase, apart
+        from the plan's own move between the feet."""
+        phases, step = self._phases, self._phases[j]
+        s = SIDES.index(step.swing)
+        after = [n for n in range(j + 1, len(phases)) if phases[n].kind == SINGLE]
+        if after:
+            last = after[0]
+        else:
+            last = next(
+                (n - 1 for n in range(j + 1, len(phases)) if phases[n].kind == STAND),
+                len(phases) - 1,
+            )
+
+        def residual(offset):
+            offsets = rest.copy()
+            segments = []
+            for n in range(i, last + 1):
+                if n == j + 1:
+                    offsets[s] = offset
+                p = phases[n]
+                w0, w1 = self._ends[n]
+                if n == i:
+                    progress = (t - p.t_start) / p.duration
+                    now = ((1.0 - progress) * w0 + progress * w1) @ offsets
+                    segments.append((p.t_end - t, dp, dp + w1 @ offsets - now))
+                else:
+                    segments.append((p.duration, w0 @ offsets, w1 @ offsets))
+            xi_end = propagate_dcm(dxi, segments, self._omega)
+            return xi_end if after else xi_end - segments[-1][2]
+
+        touchdown = min(int(round(step.t_end / self._period)), self._last)
+        com = self._com[touchdown, :2] + dc
+        f0 = residual(np.zeros(2))
+        slope = residual(np.ones(2)) - f0
+        if abs(slope[0]) < 1e-9:  # no phase after the landing to act in
+            return rest[s].copy()
+        offset = -f0 / slope
+        return self._clip(step, offset, rest, com)
+
+    def _clip(self, step, offset, rest, com):
+        """The offset with the landing inside the step bounds, ``com`` the
+        CoM request at touchdown (m)."""
+        s = SIDES.index(step.swing)
+        stance = getattr(step, SIDES[1 - s]) + rest[1 - s]
+        landing = step.swing_goal + offset
+        side = 1.0 if step.swing == "left" else -1.0
+        b = self._bounds
+        x = np.clip(landing[0], stance[0] - b.max_length, stance[0] + b.max_length)
+        x = np.clip(x, com[0] - b.max_reach, com[0] + b.max_reach)
+        dy = np.clip(side * (landing[1] - stance[1]), b.min_width, b.max_width)
+        return np.array([x, stance[1] + side * dy]) - step.swing_goal
