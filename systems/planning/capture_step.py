@@ -6,7 +6,9 @@ and the CoM follows it, c' = -w (c - xi). A step adjuster works on the
 deviation dxi, dc, dp be planned on its own and added to the plan.
 
 * ``propagate_dcm``: xi at the end of a ZMP ramp p0 -> p1 over T (closed
-  form below), chained over segments.
+  form below), chained over segments; ``bounded_dcm`` the same backward,
+  the DCM now that ends at a given one (the plan's DCM, which stays
+  bounded: xi(t) = w int_t^inf e^{-w(s-t)} p(s) ds).
 * ``lipm_tick``: xi and c after one period with the ZMP held.
 * ``retarget_quintic``: the swing foot's offset re-planned C2 to a new
   landing point.
@@ -35,6 +37,21 @@ def propagate_dcm(xi, segments, omega):
         a = growth - 1.0
         b = a / (omega * duration) - 1.0
         xi = growth * xi - (a - b) * np.asarray(p0) - b * np.asarray(p1)
+    return xi
+
+
+def bounded_dcm(segments, omega, xi_end):
+    """The DCM (m) at the start of ``segments`` [(duration s, p0, p1), ...]
+    that reaches ``xi_end`` at their end: ``propagate_dcm`` solved for xi0,
+    xi0 = e^{-wT} (xi(T) + (A - B) p0 + B p1), segment by segment."""
+    xi = np.asarray(xi_end, dtype=float)
+    for duration, p0, p1 in reversed(segments):
+        if duration <= 0.0:
+            continue
+        growth = math.exp(omega * duration)
+        a = growth - 1.0
+        b = a / (omega * duration) - 1.0
+        xi = (xi + (a - b) * np.asarray(p0) + b * np.asarray(p1)) / growth
     return xi
 
 

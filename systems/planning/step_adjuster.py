@@ -43,16 +43,12 @@ import dataclasses
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from zmpwalk.systems.planning.capture_step import (
-    lipm_tick,
-    propagate_dcm,
-    retarget_quintic,
-    soft_deadband,
-)
+from zmpwalk.systems.planning.capture_step import bounded_dcm, retarget_quintic
 from zmpwalk.systems.planning.contact_schedule import SINGLE, STAND
 from zmpwalk.systems.planning.zmp_reference import DeclareZmpRefOutputPort
 
 SIDES = ("right", "left")  # the order of the feet's weights and offsets
+PLAN_HORIZON = 3.0  # s, of the adjusted plan's DCM: e^{-w 3 s} < 1e-4
 
 # The deviation port's entries, by name.
 DEVIATION_FIELDS = (
@@ -193,10 +189,12 @@ class StepAdjuster(LeafSystem):
             (_weights(p, p.zmp_start), _weights(p, p.zmp_end)) for p in self._phases
         ]
         self._last = len(t) - 1
+        self._com_decay = np.exp(-omega * period)
         # [dc, dxi, dp, rest right, rest left, swing p, v, a, landing] (2
-        # each), engaged, the sample they are of: an output reads the plan
-        # at that sample, so outputs read between a tick's updates match.
-        self._state = self.DeclareDiscreteState(20)
+        # each), engaged (x, y), touched down early, the sample they are
+        # of: an output reads the plan at that sample, so outputs read
+        # between a tick's updates match.
+        self._state = self.DeclareDiscreteState(22)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self._dcm_port = self.DeclareVectorInputPort("dcm_estimate", 2)
         self._forces_port = self.DeclareVectorInputPort("foot_normal_forces", 2)
@@ -246,7 +244,7 @@ class StepAdjuster(LeafSystem):
     def _sample(self, context):
         """(the sample index the state is of, the state)."""
         s = context.get_discrete_state(self._state).get_value()
-        return int(s[19]), s
+        return int(s[21]), s
 
     def _CalcZmp(self, context, output):
         k, s = self._sample(context)
@@ -280,7 +278,7 @@ class StepAdjuster(LeafSystem):
 
     def _CalcAdjusting(self, context, output):
         _, s = self._sample(context)
-        output.SetAtIndex(0, float(np.any(s[:19] != 0.0)))
+        output.SetAtIndex(0, float(np.any(s[:21] != 0.0)))
 
     def _CalcDeviation(self, context, output):
         _, s = self._sample(context)
@@ -292,58 +290,86 @@ class StepAdjuster(LeafSystem):
         if k == 0:
             return
         s = context.get_discrete_state(self._state).get_value().copy()
-        s[19] = k
+        s[21] = k
         dc, dxi, dp = s[0:2], s[2:4], s[4:6]
         rest = s[6:10].reshape(2, 2)
-        swing, landing, engaged = s[10:16].reshape(3, 2), s[16:18], s[18:19]
-        dc[:], dxi[:] = lipm_tick(dc, dxi, dp, self._omega, self._period)
+        swing, landing, engaged = s[10:16].reshape(3, 2), s[16:18], s[18:20]
+        t = k * self._period
+        error = np.zeros(2)
+        if t >= self._start_time:
+            error = self._dcm_port.Eval(context) - self._xi[k - 1]
+        # Each axis engages on its own: a lateral push moves no step along x.
+        residual = np.abs(error - dxi)
+        band = self._params.deadband
+        engaged[(engaged > 0.0) & (residual < 0.5 * band)] = 0.0
+        engaged[residual > band] = 1.0
+        if not engaged.any() and not s[:21].any():
+            discrete_state.get_mutable_vector(self._state).SetFromVector(s)
+            return  # on the plan: nothing to do
         i_before, i = self._phase_of[k - 1], self._phase_of[k]
         phase = self._phases[i]
         if i != i_before:
             before = self._phases[i_before]
-            if before.kind == SINGLE:  # touchdown
+            if before.kind == SINGLE:  # touchdown: the next step goes home
                 rest[SIDES.index(before.swing)] = landing
                 swing[:] = 0.0
+                landing[:] = 0.0
+                s[20] = 0.0
             if phase.kind == SINGLE:  # lift-off
                 swing[0] = rest[SIDES.index(phase.swing)]
-        t = k * self._period
-        if t >= self._start_time:
-            error = self._dcm_port.Eval(context) - self._xi[k - 1]
-            band = self._params.deadband
-            if engaged[0] and np.hypot(*error) < 0.5 * band:
-                engaged[0] = 0.0
-            elif np.hypot(*(error - dxi)) > band:
-                engaged[0] = 1.0
-            if engaged[0]:
-                band = self._params.tracking_band
-            dxi[:] = soft_deadband(error, dxi, band)
-        dp[:] = self._zmp_offset(i, t, dxi, rest)
+        dp[:] = self._zmp_offset(i, t, rest)
         step = self._next_step(i, t)
-        if step is not None:
-            landing[:] = self._landing(step, i, t, dc, dxi, dp, rest)
+        if step is not None and engaged.any() and not s[20]:
+            capture = self._landing(step, i, t, dc, dxi, error, rest)
+            landing[:] = np.where(engaged > 0.0, capture, landing)
         if phase.kind == SINGLE:
+            side = SIDES.index(phase.swing)
+            late = t - phase.t_start > 0.5 * phase.duration  # not at lift-off
             forces = self._forces_port.Eval(context)
-            if forces[SIDES.index(phase.swing)] > self._touchdown_force:
-                # Down early (the stance sole tipped): it stays where it is.
-                landing[:] = swing[0]
+            if late and not s[20] and forces[side] > self._touchdown_force:
+                # Down early (the stance sole tipped): the foot stays where
+                # it is, the plan's swing path and all.
+                s[20] = 1.0
+                landing[:] = self._feet[k - 1, side, :2] + swing[0] - phase.swing_goal
+            if s[20]:
+                swing[0] = landing + phase.swing_goal - self._feet[k, side, :2]
                 swing[1:] = 0.0
-            remaining = phase.t_end - self._params.freeze_time - (t - self._period)
-            swing[:] = retarget_quintic(*swing, landing, remaining, self._period)
-        if np.abs(s[:19]).max() < 2e-4:
-            s[:19] = 0.0  # back on the plan
+            else:
+                remaining = phase.t_end - self._params.freeze_time - (t - self._period)
+                swing[:] = retarget_quintic(*swing, landing, remaining, self._period)
+        # The adjusted plan's DCM: bounded, at rest over the ZMP at the horizon.
+        segments = self._plan_segments(i, t, rest, landing)
+        dxi[:] = bounded_dcm(segments, self._omega, segments[-1][2])
+        # The CoM follows the DCM, c' = -w (c - xi), xi held over the tick.
+        dc[:] = dxi + (dc - dxi) * self._com_decay
+        if np.abs(s[:21]).max() < 2e-4:
+            s[:21] = 0.0  # back on the plan
         discrete_state.get_mutable_vector(self._state).SetFromVector(s)
 
-    def _zmp_offset(self, i, t, dxi, rest):
+    def _zmp_offset(self, i, t, offsets):
         """dp now: the feet's offsets weighted as the plan weighs the feet."""
         phase = self._phases[i]
         w0, w1 = self._ends[i]
         progress = min(max((t - phase.t_start) / phase.duration, 0.0), 1.0)
-        dp = ((1.0 - progress) * w0 + progress * w1) @ rest
-        back, front, lateral = self._bounds.zmp_room
-        if phase.kind != STAND:
-            lateral = self._bounds.foot_lateral
-        feedback = (1.0 + self._params.zmp_gain) * (dxi - dp)
-        return dp + np.clip(feedback, [-back, -lateral], [front, lateral])
+        return ((1.0 - progress) * w0 + progress * w1) @ offsets
+
+    def _plan_segments(self, i, t, rest, landing):
+        """The ZMP offset of the adjusted plan from ``t`` (in phase ``i``) to
+        PLAN_HORIZON on, as (duration, p0, p1) segments: the feet where they
+        rest, the next step at ``landing``, the steps after it home."""
+        phases, offsets = self._phases, rest.copy()
+        current = i if phases[i].kind == SINGLE else self._next_step(i, t)
+        now = self._zmp_offset(i, t, offsets)
+        segments = [(phases[i].t_end - t, now, self._ends[i][1] @ offsets)]
+        for n in range(i + 1, len(phases)):
+            if phases[n].t_start > t + PLAN_HORIZON:
+                break
+            if phases[n - 1].kind == SINGLE:
+                side = SIDES.index(phases[n - 1].swing)
+                offsets[side] = landing if n - 1 == current else 0.0
+            w0, w1 = self._ends[n]
+            segments.append((phases[n].duration, w0 @ offsets, w1 @ offsets))
+        return segments
 
     def _next_step(self, i, t):
         """The index of the step whose landing may still move, or None."""
@@ -355,47 +381,32 @@ class StepAdjuster(LeafSystem):
                 return i + 1
         return None
 
-    def _landing(self, j, i, t, dc, dxi, dp, rest):
-        """The landing offset D of step ``j`` (now in phase ``i`` at ``t``,
-        the ZMP offset ``dp``) that captures dxi, clipped to the step
-        bounds. The ZMP offset now holds to the end of this phase, apart
-        from the plan's own move between the feet."""
-        phases, step = self._phases, self._phases[j]
-        s = SIDES.index(step.swing)
-        after = [n for n in range(j + 1, len(phases)) if phases[n].kind == SINGLE]
-        if after:
-            last = after[0]
-        else:
-            last = next(
-                (n - 1 for n in range(j + 1, len(phases)) if phases[n].kind == STAND),
-                len(phases) - 1,
-            )
+    def _landing(self, j, i, t, dc, dxi, error, rest):
+        """The landing offset D of step ``j`` (now in phase ``i`` at ``t``)
+        that captures the measured DCM deviation ``error``, clipped to the
+        step bounds: the adjusted plan's DCM, with the steps after ``j``
+        going home, is affine in D, and it is ``error`` for one D, the only
+        D after which the LIPM's deviation stays bounded."""
 
-        def residual(offset):
-            offsets = rest.copy()
-            segments = []
-            for n in range(i, last + 1):
-                if n == j + 1:
-                    offsets[s] = offset
-                p = phases[n]
-                w0, w1 = self._ends[n]
-                if n == i:
-                    progress = (t - p.t_start) / p.duration
-                    now = ((1.0 - progress) * w0 + progress * w1) @ offsets
-                    segments.append((p.t_end - t, dp, dp + w1 @ offsets - now))
-                else:
-                    segments.append((p.duration, w0 @ offsets, w1 @ offsets))
-            xi_end = propagate_dcm(dxi, segments, self._omega)
-            return xi_end if after else xi_end - segments[-1][2]
+        def plan_dcm(offset):
+            segments = self._plan_segments(i, t, rest, offset)
+            return bounded_dcm(segments, self._omega, segments[-1][2])
 
+        base = plan_dcm(np.zeros(2))
+        slope = plan_dcm(np.ones(2)) - base
+        step = self._phases[j]
+        if abs(slope[0]) < 1e-6:  # no support on it within the horizon
+            return rest[SIDES.index(step.swing)].copy()
+        # The ankle first: a ZMP offset u held on the stance sole until
+        # touchdown moves the DCM by (1 - e^{-w T}) u, seen from now; the
+        # step takes what u can't inside the sole (a margin in).
+        back, front, _ = self._bounds.zmp_room
+        lateral = self._bounds.foot_lateral
+        share = 1.0 - np.exp(-self._omega * (step.t_end - t))
+        ankle = np.clip((error - base) / share, [-back, -lateral], [front, lateral])
         touchdown = min(int(round(step.t_end / self._period)), self._last)
         com = self._com[touchdown, :2] + dc
-        f0 = residual(np.zeros(2))
-        slope = residual(np.ones(2)) - f0
-        if abs(slope[0]) < 1e-9:  # no phase after the landing to act in
-            return rest[s].copy()
-        offset = -f0 / slope
-        return self._clip(step, offset, rest, com)
+        return self._clip(step, (error - share * ankle - base) / slope, rest, com)
 
     def _clip(self, step, offset, rest, com):
         """The offset with the landing inside the step bounds, ``com`` the

@@ -42,6 +42,8 @@ from zmpwalk.models.humanoid import MakeKinematicHumanoid
 from zmpwalk.models.humanoid_posture import SetHumanoidPosture
 from zmpwalk.models.robot_file import SIDES, load_robot_file
 
+INNOVATION_GATE = 0.03  # m, the largest kinematic innovation a tick takes
+
 # The estimate port's entries, by name.
 ESTIMATE_FIELDS = (
     "com_x",
@@ -158,7 +160,8 @@ class DcmEstimator(LeafSystem):
         - leg_angles: 12 rad, the encoders (leg_joints order).
         - trunk_roll_pitch: 2 rad, the IMU's attitude estimate.
         - foot_normal_forces: 2 N, the F/T sensors' [right, left].
-        - footholds: 4 m, where the feet rest [right x, y, left x, y].
+        - footholds: 4 m, where the feet rest [right x, y, left x, y], read
+          at the first loaded sample; after it, legged odometry.
         - zmp_measured: 2 m, the F/T sensors' ZMP.
 
     Output port ``estimate``: ESTIMATE_FIELDS (m, m/s), held between updates.
@@ -182,34 +185,50 @@ class DcmEstimator(LeafSystem):
         self._forces = self.DeclareVectorInputPort("foot_normal_forces", 2)
         self._footholds = self.DeclareVectorInputPort("footholds", 4)
         self._zmp = self.DeclareVectorInputPort("zmp_measured", 2)
-        # [x axis s (3), y axis s (3), last ZMP (2), kinematic CoM (2), started]
-        self._state = self.DeclareDiscreteState(11)
+        # [x axis s (3), y axis s (3), last ZMP (2), kinematic CoM (2),
+        # started, footholds (4), the anchor foot]
+        self._state = self.DeclareDiscreteState(16)
         self.DeclareVectorOutputPort(
             "estimate", BasicVector(len(ESTIMATE_FIELDS)), self._output
         )
         self.DeclarePeriodicDiscreteUpdateEvent(period, offset, self._update)
 
-    def kinematic_com(self, context):
-        """[x, y] of the kinematic CoM now, or None with no foot loaded."""
+    def kinematic_com(self, context, footholds, anchor):
+        """([x, y] of the kinematic CoM, the footholds (2, 2), the anchor)
+        now, from the last ``footholds`` and ``anchor`` (0 right, 1 left):
+        the foot loaded longest, which stays put while the other, loaded
+        or not, is placed from it by the legs' kinematics (legged odometry:
+        a foot lands where the legs put it, not only where the plan did,
+        and takes over as the anchor when the anchor lifts).
+        The CoM is None with no foot loaded."""
         forces = self._forces.Eval(context)
         loaded = forces > LOADED_FOOT_FORCE
         if not loaded.any():
-            return None
+            return None, footholds, anchor
         w = np.where(loaded, forces, 0.0)
         w = w / w.sum()
         roll, pitch = self._attitude.Eval(context)
         relative = self._kinematics.relative_to_soles(
             self._legs.Eval(context), roll, pitch
-        )
-        feet = self._footholds.Eval(context).reshape(2, 2)
-        return w @ (feet + relative[:, :2])
+        )[:, :2]
+        footholds = footholds.copy()
+        if not loaded[anchor]:
+            anchor = 1 - anchor
+        other = 1 - anchor
+        footholds[other] = footholds[anchor] + relative[anchor] - relative[other]
+        return w @ (footholds + relative), footholds, anchor
 
     def _update(self, context, discrete_state):
         s = context.get_discrete_state(self._state).get_value()
         out = s.copy()
-        y = self.kinematic_com(context)
+        started = s[10] != 0.0
+        footholds = (s[11:15] if started else self._footholds.Eval(context)).reshape(
+            2, 2
+        )
+        anchor = int(s[15]) if started else int(np.argmax(self._forces.Eval(context)))
+        y, footholds, anchor = self.kinematic_com(context, footholds, anchor)
         if y is not None:
-            if s[10] == 0.0:  # the first loaded sample: at rest, x = p
+            if not started:  # the first loaded sample: at rest, x = p
                 p = self._zmp.Eval(context)
                 out[0:3] = [p[0], 0.0, p[0] - y[0]]
                 out[3:6] = [p[1], 0.0, p[1] - y[1]]
@@ -219,8 +238,12 @@ class DcmEstimator(LeafSystem):
                     rows = slice(3 * axis, 3 * axis + 3)
                     prior = self._A @ s[rows] + self._B * s[6 + axis]
                     innovation = y[axis] - self._C @ prior
+                    # A gate: an impact's kinematics is not a measurement.
+                    innovation = min(max(innovation, -INNOVATION_GATE), INNOVATION_GATE)
                     out[rows] = prior + self._K * innovation
             out[8:10] = y
+            out[11:15] = footholds.ravel()
+            out[15] = anchor
         out[6:8] = self._zmp.Eval(context)
         discrete_state.get_mutable_vector(self._state).SetFromVector(out)
 
