@@ -48,6 +48,9 @@ from zmpwalk.systems.planning.contact_schedule import SINGLE, STAND
 from zmpwalk.systems.planning.zmp_reference import DeclareZmpRefOutputPort
 
 SIDES = ("right", "left")  # the order of the feet's weights and offsets
+# The swing foot's state in its single support: on the ground still (0),
+# in the air, down early.
+AIRBORNE, DOWN_EARLY = 0.5, 1.0
 PLAN_HORIZON = 3.0  # s, of the adjusted plan's DCM: e^{-w 3 s} < 1e-4
 
 # The deviation port's entries, by name.
@@ -191,7 +194,7 @@ class StepAdjuster(LeafSystem):
         self._last = len(t) - 1
         self._com_decay = np.exp(-omega * period)
         # [dc, dxi, dp, rest right, rest left, swing p, v, a, landing] (2
-        # each), engaged (x, y), touched down early, the sample they are
+        # each), engaged (x, y), the swing foot's state, the sample they are
         # of: an output reads the plan at that sample, so outputs read
         # between a tick's updates match.
         self._state = self.DeclareDiscreteState(22)
@@ -278,7 +281,7 @@ class StepAdjuster(LeafSystem):
 
     def _CalcAdjusting(self, context, output):
         _, s = self._sample(context)
-        output.SetAtIndex(0, float(np.any(s[:21] != 0.0)))
+        output.SetAtIndex(0, float(np.any(s[:18] != 0.0)))
 
     def _CalcDeviation(self, context, output):
         _, s = self._sample(context)
@@ -319,19 +322,20 @@ class StepAdjuster(LeafSystem):
                 swing[0] = rest[SIDES.index(phase.swing)]
         dp[:] = self._zmp_offset(i, t, rest)
         step = self._next_step(i, t)
-        if step is not None and engaged.any() and not s[20]:
+        if step is not None and engaged.any() and s[20] != DOWN_EARLY:
             capture = self._landing(step, i, t, dc, dxi, error, rest)
             landing[:] = np.where(engaged > 0.0, capture, landing)
         if phase.kind == SINGLE:
             side = SIDES.index(phase.swing)
-            late = t - phase.t_start > 0.5 * phase.duration  # not at lift-off
-            forces = self._forces_port.Eval(context)
-            if late and not s[20] and forces[side] > self._touchdown_force:
+            loaded = self._forces_port.Eval(context)[side] > self._touchdown_force
+            if s[20] == 0.0 and not loaded:
+                s[20] = AIRBORNE
+            elif s[20] == AIRBORNE and loaded:
                 # Down early (the stance sole tipped): the foot stays where
                 # it is, the plan's swing path and all.
-                s[20] = 1.0
+                s[20] = DOWN_EARLY
                 landing[:] = self._feet[k - 1, side, :2] + swing[0] - phase.swing_goal
-            if s[20]:
+            if s[20] == DOWN_EARLY:
                 swing[0] = landing + phase.swing_goal - self._feet[k, side, :2]
                 swing[1:] = 0.0
             else:
@@ -342,7 +346,7 @@ class StepAdjuster(LeafSystem):
         dxi[:] = bounded_dcm(segments, self._omega, segments[-1][2])
         # The CoM follows the DCM, c' = -w (c - xi), xi held over the tick.
         dc[:] = dxi + (dc - dxi) * self._com_decay
-        if np.abs(s[:21]).max() < 2e-4:
+        if np.abs(s[:18]).max() < 2e-4 and not engaged.any():
             s[:21] = 0.0  # back on the plan
         discrete_state.get_mutable_vector(self._state).SetFromVector(s)
 

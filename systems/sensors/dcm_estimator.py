@@ -68,6 +68,9 @@ class DcmEstimatorParams:
         F / (m w^2) = 21 cm of ZMP for 0.1 s).
     bias_noise: m per sqrt(s), random walk of the kinematic CoM's bias.
     kinematic_noise: m, standard deviation of the kinematic CoM.
+    foothold_time_constant: s, of the pull of the odometry's anchor foot
+        toward the plan's foothold: odometry follows a foot that lands off
+        the plan within a tick, and its drift decays at this rate.
 
     The defaults, from the filter replayed on logged inputs: DCM error
     5.0 mm RMS walking the default walk and 14.5 mm over the 0.6 s after a
@@ -77,9 +80,15 @@ class DcmEstimatorParams:
     zmp_noise: float = 0.1
     bias_noise: float = 0.001
     kinematic_noise: float = 0.001
+    foothold_time_constant: float = 3.0
 
     def check(self, fail):
-        for name in ("zmp_noise", "bias_noise", "kinematic_noise"):
+        for name in (
+            "zmp_noise",
+            "bias_noise",
+            "kinematic_noise",
+            "foothold_time_constant",
+        ):
             if not getattr(self, name) > 0.0:
                 fail(name, f"must be > 0, got {getattr(self, name)}")
 
@@ -179,6 +188,8 @@ class DcmEstimator(LeafSystem):
         self._kinematics = KinematicCom(robot)
         self._omega = math.sqrt(gravity / com_height)
         A, B, C, K = DesignDcmFilter(self._omega, period, params)
+        params = params or DcmEstimatorParams()
+        self._foothold_pull = min(period / params.foothold_time_constant, 1.0)
         self._A, self._B, self._C, self._K = A, B, C, K
         self._legs = self.DeclareVectorInputPort("leg_angles", 12)
         self._attitude = self.DeclareVectorInputPort("trunk_roll_pitch", 2)
@@ -214,6 +225,10 @@ class DcmEstimator(LeafSystem):
         footholds = footholds.copy()
         if not loaded[anchor]:
             anchor = 1 - anchor
+        # Odometry drifts (the soles' compliance, the trunk's attitude error
+        # along the chain); the plan's footholds pull it back slowly.
+        planned = self._footholds.Eval(context).reshape(2, 2)
+        footholds[anchor] += self._foothold_pull * (planned[anchor] - footholds[anchor])
         other = 1 - anchor
         footholds[other] = footholds[anchor] + relative[anchor] - relative[other]
         return w @ (footholds + relative), footholds, anchor
