@@ -374,6 +374,8 @@ def run_humanoid(h: HumanoidDiagram, meshcat, label: str) -> HumanoidRun:
     logs = FindLogs(h.logs, context)
     detector = h.loop.fall_detector
     fall_time = detector.fall_time(detector.GetMyContextFromRoot(context))
+    if fall_time is None and simulated < h.duration - 1e-9:
+        fall_time = simulated  # the solver failed (run_with_progress)
     return HumanoidRun(logs, fall_time, simulated, wall, replay)
 
 

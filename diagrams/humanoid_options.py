@@ -36,7 +36,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from zmpwalk.diagrams.options import OptionsError
 from zmpwalk.systems.control.stabilizer_params import StabilizerParams
 from zmpwalk.systems.disturbance.push import Push
-from zmpwalk.systems.planning.step_adjuster import StepAdjustmentParams
+from zmpwalk.systems.planning.step_limits import StepAdjustmentParams
 from zmpwalk.systems.sensors.attitude_estimator import AttitudeEstimatorParams
 from zmpwalk.systems.sensors.dcm_estimator import DcmEstimatorParams
 from zmpwalk.systems.sensors.ft_sensor import FootWrenchSensorParams

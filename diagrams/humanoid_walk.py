@@ -16,7 +16,7 @@ from functools import partial
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, MatrixGain, TrajectorySource
+from pydrake.systems.primitives import Adder, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from zmpwalk.diagrams.humanoid_loop import (
@@ -34,14 +34,17 @@ from zmpwalk.diagrams.humanoid_options import (
     stabilizer_on,
     standing_time,
 )
+from zmpwalk.diagrams.humanoid_step_adjustment import (
+    AddStepAdjustment,
+    ConnectStepAdjuster,
+    step_metrics,
+)
 from zmpwalk.diagrams.options import check_one_of, check_options
 from zmpwalk.diagrams.results.humanoid_log import columns_and_metrics, design_metrics
 from zmpwalk.diagrams.results.humanoid_plots import walk_figure
 from zmpwalk.diagrams.results.painter import LazyFigures
 from zmpwalk.diagrams.results.replay import replay_recorder
 from zmpwalk.diagrams.results.walk_result import WalkResult
-from zmpwalk.models.capture_limits import DeriveStepLimits
-from zmpwalk.models.contact import GRAVITY
 from zmpwalk.models.robot_figures import DeriveRobotFigures
 from zmpwalk.models.robot_file import SIDES, load_robot_file
 from zmpwalk.systems.disturbance.push import (
@@ -49,7 +52,6 @@ from zmpwalk.systems.disturbance.push import (
     push_force_columns,
     push_metrics,
 )
-from zmpwalk.systems.kinematics.adjusted_joints import AdjustedJointPattern
 from zmpwalk.systems.kinematics.whole_body_ik import (
     HumanoidCentroidalIk,
     HumanoidPattern,
@@ -68,13 +70,8 @@ from zmpwalk.systems.planning.contact_schedule import (
     ContactScheduleTrajectory,
 )
 from zmpwalk.systems.planning.scenario import Scenario, require_feet_apart
-from zmpwalk.systems.planning.step_adjuster import StepAdjuster, StepBounds
 from zmpwalk.systems.planning.swing_foot import SwingFootTrajectory
 from zmpwalk.systems.planning.zmp_reference import ZmpReference, ZmpReferenceSource
-from zmpwalk.systems.sensors.dcm_estimator import ESTIMATE_FIELDS
-
-# The share of the weight on a swing foot that makes it down early.
-TOUCHDOWN_SHARE = 0.2
 
 ONLINE_METHODS = {
     "convolution-online": dict(kind="kim", tail=False),
@@ -218,72 +215,6 @@ def _AddWalkPattern(builder, scenario, options, robot, q0, X_WPelvis0):
     )
 
 
-def _selection(fields, picked) -> np.ndarray:
-    """The matrix that picks ``picked`` out of a vector of ``fields``."""
-    return np.eye(len(fields))[[fields.index(name) for name in picked]]
-
-
-def _AddStepAdjustment(builder, options, pattern, ik, figures, planned_state, period):
-    """The StepAdjuster over the plan and the AdjustedJointPattern that turns
-    its CoM and feet into joint references; returns both."""
-    robot = ik.robot_file
-    limits = DeriveStepLimits(robot, figures)
-    params = options.step_adjustment_params
-    separation = figures.foot_separation
-    max_width = params.max_stance_width
-    if max_width is None:
-        max_width = separation + 0.4 * limits.max_step_length
-    max_reach = params.max_reach
-    if max_reach is None:
-        max_reach = 0.35 * limits.max_step_length
-    feet, margin = robot.feet, 0.02
-    bounds = StepBounds(
-        max_length=limits.max_step_length,
-        max_reach=max_reach,
-        min_width=limits.min_stance_width,
-        max_width=max_width,
-        zmp_room=(
-            feet.heel - margin,
-            feet.toe - margin,
-            0.5 * (separation + feet.width) - margin,
-        ),
-        foot_lateral=0.5 * feet.width - margin,
-    )
-    plan = dict(
-        zmp=ZmpReference(pattern.schedule).Evaluate(pattern.t),
-        com=pattern.p_WCom(),
-        com_v=pattern.com_pattern.com_v,
-        feet=pattern.feet,
-    )
-    omega = np.sqrt(GRAVITY / pattern.com_height)
-    adjuster = builder.AddNamedSystem(
-        "step_adjuster",
-        StepAdjuster(
-            pattern.schedule,
-            plan,
-            omega,
-            bounds,
-            params,
-            TOUCHDOWN_SHARE * figures.mass * GRAVITY,
-            period=period,
-            start_time=standing_time(options),
-        ),
-    )
-    joints = builder.AddNamedSystem(
-        "adjusted_joint_pattern", AdjustedJointPattern(ik, pattern.motion.q, period)
-    )
-    builder.Connect(planned_state, joints.get_planned_state_input_port())
-    builder.Connect(adjuster.get_com_ref_output_port(), joints.get_com_ref_input_port())
-    for side in SIDES:
-        builder.Connect(
-            adjuster.get_foot_output_port(side), joints.get_foot_input_port(side)
-        )
-    builder.Connect(
-        adjuster.get_adjusting_output_port(), joints.get_adjusting_input_port()
-    )
-    return adjuster, joints
-
-
 def MakeHumanoidWalkDiagram(
     scenario: Scenario, options: HumanoidWalkOptions | None = None, meshcat=None
 ) -> HumanoidWalkHandles:
@@ -325,7 +256,7 @@ def MakeHumanoidWalkDiagram(
     ).get_output_port()
     adjuster = None
     if options.step_adjustment:
-        adjuster, joints = _AddStepAdjustment(
+        adjuster, joints = AddStepAdjustment(
             builder, options, pattern, ik, figures, desired_state, period
         )
         zmp_ref, com_port = (
@@ -361,18 +292,7 @@ def MakeHumanoidWalkDiagram(
     )
     extra = {"com_ref": com_port, "schedule": schedule}
     if adjuster is not None:
-        dcm = builder.AddNamedSystem(
-            "estimated_dcm",
-            MatrixGain(_selection(ESTIMATE_FIELDS, ("dcm_x", "dcm_y"))),
-        )
-        builder.Connect(
-            loop.dcm_estimator.get_estimate_output_port(), dcm.get_input_port()
-        )
-        builder.Connect(dcm.get_output_port(), adjuster.get_dcm_estimate_input_port())
-        builder.Connect(
-            loop.zmp.get_foot_normal_forces_output_port(),
-            adjuster.get_foot_normal_forces_input_port(),
-        )
+        ConnectStepAdjuster(builder, adjuster, loop)
         extra["step_deviation"] = adjuster.get_deviation_output_port()
     logs = AddHumanoidLogsAndPorts(builder, loop, zmp_ref, period, extra)
     name = f"{robot.name}_walk_{scenario.name}"
@@ -416,7 +336,7 @@ def simulate_humanoid_walk(
     metrics["multibody_zmp_rms_error_planned_m"] = h.pattern.rms_error
     metrics["multibody_zmp_rms_error_uncorrected_m"] = h.pattern.uncorrected_rms_error
     metrics.update(push_metrics(options.pushes, h.schedule))
-    metrics.update(_end_metrics(columns, h.pattern))
+    metrics.update(step_metrics(columns, h.pattern))
     columns.update(push_force_columns(options.pushes, columns["t"]))
     figure = partial(
         walk_figure,
@@ -433,20 +353,6 @@ def simulate_humanoid_walk(
         run.replay_html,
         h.options,
     )
-
-
-def _end_metrics(columns, pattern) -> dict:
-    """Where the walk ended against its plan, and how far steps moved."""
-    end = pattern.p_WCom()[-1, :2]
-    out = {
-        "final_com_error_m": float(
-            np.hypot(columns["com_x"][-1] - end[0], columns["com_y"][-1] - end[1])
-        )
-    }
-    if "step_landing_x" in columns:
-        moved = np.hypot(columns["step_landing_x"], columns["step_landing_y"])
-        out["max_step_adjustment_m"] = float(moved.max())
-    return out
 
 
 def _options_metrics(scenario, options, design):

@@ -142,3 +142,32 @@ def test_bad_params_are_refused():
     refused = []
     DcmEstimatorParams(bias_noise=0.0).check(lambda f, r: refused.append((f, r)))
     assert refused and refused[0][0] == "bias_noise"
+
+
+def test_odometry_places_a_foot_the_plan_has_wrong(humanoid):
+    """Legged odometry: both feet loaded, the right carrying more (the
+    anchor), the plan's foothold of the left 5 cm too far ahead. The left
+    foot is placed from the right by the legs' kinematics, so the kinematic
+    CoM stays above the feet (x = 0); read from the plan's footholds it
+    would be 2.5 cm ahead (the left's share of 5 cm)."""
+    _, figures = humanoid
+    builder = DiagramBuilder()
+    estimator = builder.AddSystem(
+        DcmEstimator("humanoid", 0.814, 9.81, period=PERIOD, offset=0.0)
+    )
+    inputs = {
+        "leg_angles": figures.q_legs,
+        "trunk_roll_pitch": [0.0, 0.0],
+        "foot_normal_forces": [290.0, 280.0],
+        "footholds": [0.0, -0.095, 0.05, 0.095],
+        "zmp_measured": [0.0, 0.0],
+    }
+    for name, value in inputs.items():
+        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
+        builder.Connect(source.get_output_port(), estimator.GetInputPort(name))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(1.0)
+    context = estimator.GetMyContextFromRoot(simulator.get_context())
+    out = dict(zip(ESTIMATE_FIELDS, estimator.get_estimate_output_port().Eval(context)))
+    assert out["kinematic_com_x"] == pytest.approx(0.0, abs=1e-6)
+    assert out["kinematic_com_y"] == pytest.approx(0.0, abs=1e-6)

@@ -77,12 +77,19 @@ def run_with_progress(simulator: Simulator, end_time: float, label: str, quiet=F
     """Advances to ``end_time`` in slices, showing the simulated time, the
     wall time and an ETA on one line (``progress.ProgressLine``); stops early
     when the diagram ends the simulation (a FallDetector does when the robot
-    falls). Returns (simulated time, wall s)."""
+    falls), or when the plant's solver fails (a robot thrown about: the
+    caller counts it as a fall at the time returned). Returns (simulated
+    time, wall s)."""
     progress = ProgressLine(label, quiet=quiet)
     slices = np.linspace(0.0, end_time, 21)[1:]
     try:
         for t in slices:
-            status = simulator.AdvanceTo(t)
+            try:
+                status = simulator.AdvanceTo(t)
+            except RuntimeError as e:
+                now = simulator.get_context().get_time()
+                progress.finish(f"the simulation failed at {now:.3f} s: {e}")
+                return now, progress.elapsed
             now = simulator.get_context().get_time()
             progress.update(f"{now:6.2f} / {end_time:.2f} s simulated", now / end_time)
             if (

@@ -1,44 +1,42 @@
 """Online step adjustment: move the next footstep so the DCM is captured.
 
 The walk's plan (ZMP reference, CoM, feet, contact schedule) stays as it was
-planned; the adjuster plans the robot's *deviation* from it on the LIPM
+planned; the adjuster re-plans the *deviation* from it on the LIPM
 (``capture_step``) and adds it: the CoM request c + dc, the ZMP reference
-p + dp, and each foot's offset from its planned place.
+p + dp, and each foot's offset from its planned place. Each tick
+(``period``):
 
-Each tick (``period``):
-
-1. the deviation advances one period on the LIPM with the ZMP offset dp;
-2. the measured DCM deviation e = xi_est - xi_planned pulls the planned one
-   dxi toward it until they differ by at most ``deadband`` (``soft_deadband``):
-   what the stabilizer can take stays with it, a push goes to the steps;
-3. the next step that may still change (its swing more than
-   ``freeze_time`` from touchdown, or the swing about to start) gets the
-   landing offset D that brings the DCM back on the plan at the end of the
-   step after it (deadbeat), or, if it is the last step, onto the ZMP of the
-   final stand; D solves an affine equation (``propagate_dcm``). The landing
-   is clipped to the step limits: at most ``max_step_length`` along x from
-   the stance foot, and laterally between ``min_stance_width`` (no crossing,
-   no swing-foot collision) and ``max_stance_width``. What a clipped step
-   leaves goes to the next one;
-4. the swing foot's offset follows the landing offset along a minimum-jerk
-   quintic re-planned from its position, velocity and acceleration (C2),
-   reaching it ``freeze_time`` before touchdown, so the sole comes down
-   still; a swing foot that touches down early stays where it is;
-5. the ZMP offset feeds the DCM back inside the support (Englsberger et
-   al. 2015): dp = m + (1 + ``zmp_gain``) (dxi - m), m the offset the plan's
-   weights of the feet give, clipped to the sole (both soles standing), so
-   the ankle takes what it can before a step does, and the DCM returns to
-   the feet when there is no step left.
+1. e = xi_est - xi_plan, the estimated DCM against the plan's. An axis
+   engages when e leaves the adjusted plan's own deviation dxi by more than
+   ``deadband`` (what the stabilizer can take stays with it), and
+   disengages within half of it.
+2. While engaged, the next step that may still change (its swing more than
+   ``freeze_time`` from touchdown, or about to start) lands where it
+   captures e. The adjusted plan's DCM is the bounded LIPM solution of its
+   ZMP offset, dxi(t) = w int_t^inf e^{-w(s-t)} dp(s) ds, with dp the feet's
+   offsets weighted as the plan weighs the feet and the steps after this
+   one going home; it is affine in the landing offset D, and the one D with
+   dxi = e is the capture (any other leaves the LIPM's deviation
+   unbounded). The ankle goes first: a ZMP offset u on the stance sole
+   until touchdown moves the DCM by (1 - e^{-wT}) u, so the step takes only
+   what u can't inside the sole (``StepBounds.ankle_room``). The landing is
+   clipped to ``StepBounds`` (reach, no crossing, stance width); what a
+   clipped step leaves goes to the next one.
+3. The swing foot's offset follows the landing along a minimum-jerk quintic
+   re-planned from its position, velocity and acceleration (C2), reaching
+   it ``freeze_time`` before touchdown, so the sole comes down still. A
+   swing foot that comes down early (its F/T sensor loaded after it lifted:
+   the stance sole tipped) stays where it is.
+4. dxi is recomputed, and the CoM request follows it, dc' = -w (dc - dxi),
+   continuous however the landing moves.
 
 Timing and the number of steps are the plan's, so the contact schedule, the
-log's phase, ``steps_completed`` and the run's end stay valid. A shifted plan
-is the planned one translated, so the multibody correction, foot shares and
-compliance feed-forward of the plan hold for it while the feet keep their
-relative placement; during an adjustment they are the plan's values, off by
-the change of the feet's relative placement only.
+log's phase, ``steps_completed`` and the run's end stay valid. A plan moved
+by a constant is the planned one translated, so the multibody correction,
+the foot shares and the compliance feed-forward hold for it; during an
+adjustment they are the plan's, off by what the change of the feet's
+relative placement changes (``AdjustedJointPattern`` re-solves the IK).
 """
-
-import dataclasses
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -64,58 +62,6 @@ DEVIATION_FIELDS = (
     "landing_x",
     "landing_y",
 )
-
-
-@dataclasses.dataclass
-class StepAdjustmentParams:
-    """Args:
-    deadband: m, the DCM deviation left to the stabilizer: above the
-        estimate's error in an unpushed walk (at most 1.3 cm on the default
-        walk), below a push worth a step. Above it the adjuster engages and
-        follows the estimate to within ``tracking_band`` until the estimate
-        is back within half the deadband of the plan.
-    tracking_band: m.
-    freeze_time: s, before touchdown, after which a landing no longer moves.
-    zmp_gain: the DCM feedback of the ZMP offset: the deviation decays at
-        zmp_gain w.
-    max_stance_width: m, the widest lateral distance between the soles'
-        origins a step may make; None: the foot separation and 40 % of the
-        robot's max_step_length.
-    max_reach: m, how far ahead of or behind the CoM request a foot may
-        land (the swing leg's reach, with the knee bent enough to take the
-        landing); None: 35 % of the robot's max_step_length.
-    """
-
-    deadband: float = 0.03
-    tracking_band: float = 0.005
-    freeze_time: float = 0.1
-    zmp_gain: float = 1.0
-    max_stance_width: float | None = None
-    max_reach: float | None = None
-
-    def check(self, fail):
-        for name in ("deadband", "tracking_band", "freeze_time", "zmp_gain"):
-            if not getattr(self, name) >= 0.0:
-                fail(name, f"must be >= 0, got {getattr(self, name)}")
-        if self.max_stance_width is not None and not self.max_stance_width > 0.0:
-            fail("max_stance_width", f"must be > 0 m, got {self.max_stance_width}")
-
-
-@dataclasses.dataclass(frozen=True)
-class StepBounds:
-    """Where a landing may be (m): along x at most max_length from the stance
-    sole's origin and max_reach from the CoM request at touchdown (the
-    swing leg's reach); laterally from the stance sole between min_width
-    and max_width. zmp_room: m,
-    [back, front, lateral] room of the ZMP offset standing; foot_lateral:
-    m, its lateral room on one foot."""
-
-    max_length: float
-    max_reach: float
-    min_width: float
-    max_width: float
-    zmp_room: tuple
-    foot_lateral: float
 
 
 def _weights(phase, point):
@@ -404,23 +350,14 @@ class StepAdjuster(LeafSystem):
         # The ankle first: a ZMP offset u held on the stance sole until
         # touchdown moves the DCM by (1 - e^{-w T}) u, seen from now; the
         # step takes what u can't inside the sole (a margin in).
-        back, front, _ = self._bounds.zmp_room
-        lateral = self._bounds.foot_lateral
+        back, front, lateral = self._bounds.ankle_room
         share = 1.0 - np.exp(-self._omega * (step.t_end - t))
         ankle = np.clip((error - base) / share, [-back, -lateral], [front, lateral])
         touchdown = min(int(round(step.t_end / self._period)), self._last)
         com = self._com[touchdown, :2] + dc
-        return self._clip(step, (error - share * ankle - base) / slope, rest, com)
-
-    def _clip(self, step, offset, rest, com):
-        """The offset with the landing inside the step bounds, ``com`` the
-        CoM request at touchdown (m)."""
+        offset = (error - share * ankle - base) / slope
         s = SIDES.index(step.swing)
         stance = getattr(step, SIDES[1 - s]) + rest[1 - s]
-        landing = step.swing_goal + offset
-        side = 1.0 if step.swing == "left" else -1.0
-        b = self._bounds
-        x = np.clip(landing[0], stance[0] - b.max_length, stance[0] + b.max_length)
-        x = np.clip(x, com[0] - b.max_reach, com[0] + b.max_reach)
-        dy = np.clip(side * (landing[1] - stance[1]), b.min_width, b.max_width)
-        return np.array([x, stance[1] + side * dy]) - step.swing_goal
+        goal = step.swing_goal
+        landing = self._bounds.clip(goal + offset, goal, stance, s == 1, com)
+        return landing - goal
