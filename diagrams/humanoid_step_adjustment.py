@@ -47,6 +47,7 @@ def AddStepAdjustment(builder, options, pattern, ik, figures, planned_state, per
         min_width=limits.min_stance_width,
         max_width=max_width,
         ankle_room=(feet.heel - margin, feet.toe - margin, 0.5 * feet.width - margin),
+        stand_lateral=0.5 * (separation + feet.width) - margin,
     )
     plan = dict(
         zmp=ZmpReference(pattern.schedule).Evaluate(pattern.t),

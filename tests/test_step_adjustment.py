@@ -98,7 +98,12 @@ def test_quintic_moved_goal_bends_the_path_without_jumps():
 
 
 BOUNDS = StepBounds(
-    max_length=0.4, max_reach=0.15, min_width=0.16, max_width=0.35, ankle_room=(0, 0, 0)
+    max_length=0.4,
+    max_reach=0.15,
+    min_width=0.16,
+    max_width=0.35,
+    ankle_room=(0, 0, 0),
+    stand_lateral=0.0,
 )
 
 
@@ -176,6 +181,7 @@ def _lipm_walk(kick, adjust=True, seconds=None):
         min_width=0.16,
         max_width=0.35,
         ankle_room=ANKLE_ROOM,
+        stand_lateral=0.1,
     )
     adjuster = StepAdjuster(
         reference.schedule,

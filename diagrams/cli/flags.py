@@ -139,7 +139,8 @@ def setting(text: str):
 
 def push_text(p) -> str:
     """A Push as the folder name writes it, T,FX,FY,DURATION."""
-    return ",".join(f"{v:g}" for v in (p.time, p.fx, p.fy, p.duration))
+    fx, fy = p.force_xy()
+    return ",".join(f"{v:g}" for v in (p.time, fx, fy, p.duration))
 
 
 # How a folder's name writes an option's value, where not as it is.

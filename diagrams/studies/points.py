@@ -230,4 +230,5 @@ class StudyPoints:
             tuple(shown.items()),
             job.log,
             job.figures,
+            job.final_tolerance,
         )

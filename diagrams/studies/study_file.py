@@ -115,6 +115,9 @@ class Job:
         the replay off (``typed_study_schema``).
     log: keep each run's log.csv.
     figures: keep each run's figure (walk.png, balance.png).
+    final_tolerance: m, a walk survives only if it also ends with its CoM
+        within this of the plan's final CoM (``final_com_error_m``): it
+        walked on rather than merely stayed up; None: no such condition.
     """
 
     command: str = "walk"
@@ -122,6 +125,7 @@ class Job:
     scenario: str = ""
     log: bool = True
     figures: bool = False
+    final_tolerance: float | None = None
 
 
 @dataclasses.dataclass

@@ -68,6 +68,7 @@ class RunSpec:
         options_text: the options' YAML, every field.
         parameters: parameter path -> value, as the row shows them.
         log, figures: return the log.csv and the figure files.
+        final_tolerance: m, of the survival verdict (``survived``).
     """
 
     command: str
@@ -77,6 +78,7 @@ class RunSpec:
     parameters: tuple = ()
     log: bool = True
     figures: bool = False
+    final_tolerance: float | None = None
 
     @property
     def key(self) -> str:
@@ -109,12 +111,17 @@ class RunOutcome:
     worker: str
 
 
-def survived(status: str, metrics: dict) -> bool:
-    """No fall and, for a walk, every planned step completed."""
+def survived(status: str, metrics: dict, final_tolerance=None) -> bool:
+    """No fall and, for a walk, every planned step completed and, with a
+    ``final_tolerance`` (m), the CoM at the end within it of the plan's
+    (``final_com_error_m``): the robot walked on, not merely stayed up."""
     if status != "ok":
         return False
     planned = metrics.get("steps_planned")
-    return planned is None or metrics.get("steps_completed") == planned
+    if planned is not None and metrics.get("steps_completed") != planned:
+        return False
+    error = metrics.get("final_com_error_m")
+    return final_tolerance is None or error is None or error <= final_tolerance
 
 
 def _simulate(spec: RunSpec):

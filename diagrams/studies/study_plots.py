@@ -6,12 +6,19 @@
   others (``margin_curves``); an open triangle is a margin at least the
   search's high end, a cross none at all;
 - ``distributions.png``: the distributions of metrics over a random sample,
-  with its fall rate (``metric_distributions``).
+  with its fall rate (``metric_distributions``);
+- ``push_map.png``: a push map's polar panels with the theory limits
+  (``push_map_plot``).
 """
 
 import numpy as np
 
 from zmpwalk.diagrams.results.folders import save_figure
+from zmpwalk.diagrams.studies.push_map_plot import (
+    DIRECTION,
+    is_push_map,
+    push_map_figure,
+)
 
 MARGIN_COLUMNS = ("parameter", "margin", "bounded", "low", "high", "runs")
 
@@ -118,6 +125,17 @@ def metric_distributions(table, metrics, title: str = ""):
     return figure
 
 
+def _push_map(study, margins):
+    """The push map of a push-map study, with the capture limits of its
+    robot for its push's duration."""
+    from zmpwalk.models.capture_limits import DeriveCaptureLimits
+
+    options = study.job.options
+    duration = options.pushes[0].duration
+    limits = DeriveCaptureLimits(options.robot, push_duration=duration)
+    return push_map_figure(margins, duration, limits, study.name)
+
+
 def save_study_plots(out, study, points, table, margins) -> dict:
     """Makes the figures the study calls for, writes them into ``out`` and
     returns name -> Figure: margin curves for a margin search, else a
@@ -130,6 +148,8 @@ def save_study_plots(out, study, points, table, margins) -> dict:
         x = plots.margin or (axes[0] if axes else None)
         if x is not None:
             figures["margins.png"] = margin_curves(margins, x, study.name)
+        if is_push_map(study) and DIRECTION in margins:
+            figures["push_map.png"] = _push_map(study, margins)
     elif len(table):
         pair = plots.survival or axes[:2]
         if len(pair) == 2:

@@ -51,7 +51,7 @@ def make_row(spec: RunSpec, outcome: RunOutcome, version: str) -> dict:
     row = {
         "key": spec.key,
         "status": outcome.status,
-        "survived": survived(outcome.status, outcome.metrics),
+        "survived": survived(outcome.status, outcome.metrics, spec.final_tolerance),
         **parameters,
         "seed": options.get("seed"),
         "zmpwalk_version": version,

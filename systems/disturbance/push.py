@@ -34,17 +34,29 @@ class Push:
         time: s, when it starts.
         fx, fy: N, the force in the world frame (x forward, y left).
         duration: s, how long it is held (> 0).
+        force: N, a force along ``direction_deg``, added to (fx, fy): the
+            polar form a push map searches the magnitude of.
+        direction_deg: deg, its heading from +x toward +y.
     """
 
     time: float = 0.0
     fx: float = 0.0
     fy: float = 0.0
     duration: float = 0.1
+    force: float = 0.0
+    direction_deg: float = 0.0
+
+    def force_xy(self) -> np.ndarray:
+        """N, the world force [fx, fy] it holds."""
+        heading = np.radians(self.direction_deg)
+        return np.array([self.fx, self.fy]) + self.force * np.array(
+            [np.cos(heading), np.sin(heading)]
+        )
 
     @property
     def impulse(self) -> float:
         """N s, the magnitude of the impulse."""
-        return float(np.hypot(self.fx, self.fy) * self.duration)
+        return float(np.hypot(*self.force_xy()) * self.duration)
 
 
 class PushSource(LeafSystem):
@@ -66,6 +78,7 @@ class PushSource(LeafSystem):
     def __init__(self, body_index, p_BoBcm_B, pushes):
         super().__init__()
         self._pushes = [dataclasses.replace(p) for p in pushes]
+        self._forces = [p.force_xy() for p in self._pushes]
         for push in self._pushes:
             if not push.duration > 0.0:
                 raise ValueError(f"a push's duration must be positive: {push}")
@@ -85,9 +98,9 @@ class PushSource(LeafSystem):
     def force_at(self, t: float) -> np.ndarray:
         """N, the world force [fx, fy, 0] acting at time ``t`` (s)."""
         f = np.zeros(3)
-        for push in self._pushes:
+        for push, force in zip(self._pushes, self._forces):
             if push.time <= t < push.time + push.duration:
-                f[:2] += (push.fx, push.fy)
+                f[:2] += force
         return f
 
     def CalcSpatialForces(self, context, output):
@@ -123,8 +136,7 @@ def push_force_columns(pushes, t) -> dict:
     f = np.zeros((2, len(t)))
     for p in pushes:
         on = (t >= p.time) & (t < p.time + p.duration)
-        f[0, on] += p.fx
-        f[1, on] += p.fy
+        f[:, on] += p.force_xy()[:, None]
     return {"push_force_x": f[0], "push_force_y": f[1]}
 
 

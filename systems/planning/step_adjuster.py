@@ -349,9 +349,15 @@ class StepAdjuster(LeafSystem):
             return rest[SIDES.index(step.swing)].copy()
         # The ankle first: a ZMP offset u held on the stance sole until
         # touchdown moves the DCM by (1 - e^{-w T}) u, seen from now; the
-        # step takes what u can't inside the sole (a margin in).
+        # step takes what u can't inside the sole (a margin in). After the
+        # last step the stand lasts: a DCM anywhere over both soles is
+        # captured there, so only what leaves them moves that step.
         back, front, lateral = self._bounds.ankle_room
-        share = 1.0 - np.exp(-self._omega * (step.t_end - t))
+        last = not any(p.kind == SINGLE for p in self._phases[j + 1 :])
+        if last:
+            share, lateral = 1.0, self._bounds.stand_lateral
+        else:
+            share = 1.0 - np.exp(-self._omega * (step.t_end - t))
         ankle = np.clip((error - base) / share, [-back, -lateral], [front, lateral])
         touchdown = min(int(round(step.t_end / self._period)), self._last)
         com = self._com[touchdown, :2] + dc

@@ -51,6 +51,8 @@ class StepBounds:
             origin (min_width: no crossing, no swing-foot collision).
         ankle_room: m, [back, front, lateral] the ZMP's room on the stance
             sole from its origin, a margin in from the edges.
+        stand_lateral: m, its lateral room standing on both soles, from
+            their midpoint.
     """
 
     max_length: float
@@ -58,6 +60,7 @@ class StepBounds:
     min_width: float
     max_width: float
     ankle_room: tuple
+    stand_lateral: float
 
     def clip(self, landing, planned, stance, swing_is_left, com) -> np.ndarray:
         """``landing`` [x, y] (m) moved inside the bounds, for the swing
