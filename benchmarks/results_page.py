@@ -69,15 +69,24 @@ PARTS = (
     "planar10",
     "humanoid",
     "push",
+    "stepping",
     "static",
     "jvrc1",
     "margins",
     "jvrc1-margins",
     "push-recovery",
+    "push-map",
     "monte-carlo",
     "scaling",
 )
-STUDY_PARTS = ("margins", "jvrc1-margins", "push-recovery", "monte-carlo", "scaling")
+STUDY_PARTS = (
+    "margins",
+    "jvrc1-margins",
+    "push-recovery",
+    "push-map",
+    "monte-carlo",
+    "scaling",
+)
 # The runs --quick makes: the page's walk figures and the compare.
 QUICK_RUNS = ("compare", "walk-humanoid", "push-on", "push-off", "planar10-lpm-pd-dob")
 
@@ -169,6 +178,25 @@ LPM = "shibuya-table3-lpm"
 PUSH = "6.8,40,0"
 PUSH_RUNS = {"push-on": ("stabilizer", []), "push-off": ("no stabilizer", OFF)}
 
+# The issue's pushes at 8.5 s (the left foot stands, so -y is the swing
+# side), with and without online step adjustment; "none" is the unpushed
+# walk whose final CoM the pushed ones are held to.
+STEPPING_PUSHES = {
+    "none": None,
+    "150 N forward": "8.5,150,0",
+    "150 N toward -y": "8.5,0,-150",
+    "250 N forward": "8.5,250,0",
+}
+STEPPING_ROBOTS = {
+    "humanoid": tuple(STEPPING_PUSHES),
+    "jvrc1": ("none", "150 N forward"),
+}
+
+
+def stepping_name(robot, push, on):
+    return f"stepping-{robot}-{_slug(push)}-{'on' if on else 'off'}"
+
+
 # No replay: the page shows none, and it is the slowest file to write.
 NO_REPLAY = {"record": False}
 
@@ -214,6 +242,19 @@ def all_runs() -> dict:
         runs.append(Run(f"walk-humanoid-{_slug(label)}", "humanoid", ["walk", *flags]))
     for name, (_, flags) in PUSH_RUNS.items():
         runs.append(Run(name, "push", ["walk", "--push", PUSH, *flags]))
+    for robot, pushes in STEPPING_ROBOTS.items():
+        for push in pushes:
+            for on in (False, True):
+                args = [
+                    "walk",
+                    "--robot",
+                    robot,
+                    "--step-adjustment",
+                    "on" if on else "off",
+                ]
+                if STEPPING_PUSHES[push]:
+                    args += ["--push", STEPPING_PUSHES[push]]
+                runs.append(Run(stepping_name(robot, push, on), "stepping", args))
     for label, (flags, options) in STATIC_TESTS.items():
         runs.append(
             Run(
@@ -322,6 +363,7 @@ def all_studies() -> dict:
         Study("study-com-offset-margin-jvrc1", "jvrc1-margins", JVRC1_OFFSET_STUDY),
         Study("study-payload-margin-jvrc1", "jvrc1-margins", JVRC1_PAYLOAD_STUDY),
         Study("study-push-recovery", "push-recovery", "push-recovery"),
+        Study("study-push-map", "push-map", "push-map"),
         Study("study-noise-monte-carlo", "monte-carlo", "noise-monte-carlo"),
         Study("study-walk-scaling-1", "scaling", "walk-scaling", workers=1),
         Study("study-walk-scaling-2", "scaling", "walk-scaling", workers=2),
@@ -770,6 +812,49 @@ def block_push_walk(r: Results) -> str:
     return _table(header, rows)
 
 
+def _final_com(r: Results, name):
+    rows = read_csv(r.folder(name) / "log.csv")
+    return float(rows[-1]["com_x"]), float(rows[-1]["com_y"])
+
+
+def block_stepping(r: Results) -> str:
+    """The issue's pushes with step adjustment off and on: the verdict,
+    the final CoM against the unpushed walk's (off), and what moved."""
+    header = [
+        "robot",
+        "push",
+        "step adjustment",
+        "fell",
+        "steps",
+        "final CoM off the unpushed walk's (cm)",
+        "largest landing change (cm)",
+        "RMS ZMP error walking (mm)",
+    ]
+    rows = []
+    for robot, pushes in STEPPING_ROBOTS.items():
+        end = _final_com(r, stepping_name(robot, "none", False))
+        for push in pushes:
+            for on in (False, True):
+                name = stepping_name(robot, push, on)
+                m = r.metrics(name)
+                fell = f"yes, at {m['fall_time']:.2f} s" if m["fell"] else "no"
+                x, y = _final_com(r, name)
+                moved = m.get("max_step_adjustment_m")
+                rows.append(
+                    [
+                        robot,
+                        push,
+                        "on" if on else "off",
+                        fell,
+                        _steps(m),
+                        f"{100 * ((x - end[0]) ** 2 + (y - end[1]) ** 2) ** 0.5:.1f}",
+                        "-" if moved is None else f"{100 * moved:.1f}",
+                        _mm(m["rms_zmp_error_walking_m"]),
+                    ]
+                )
+    return _table(header, rows)
+
+
 # report.txt's lines (zmpwalk robot), label -> pattern of the figures.
 REPORT = {
     "mass": r"mass\s+([\d.]+) kg",
@@ -886,6 +971,56 @@ def block_push_recovery(r: Results) -> str:
     return _table(header, rows)
 
 
+PUSH_MAP_CASES = ("no-stabilizer", "stabilizer", "stepping")
+
+
+def block_push_map(r: Results) -> str:
+    """Per direction, each controller's largest surviving impulse over the
+    six push times (median, [least, largest]), and at how many of them
+    stepping survives 1.5x the stabilizer's without steps."""
+    margins = r.table("study-push-map", "margins.csv")
+    duration = 0.1  # s, the study's push
+
+    def impulse(row):
+        return float(row["margin"] or 0.0) * duration
+
+    by = {}
+    for row in margins:
+        key = (round(float(row["pushes[0].direction_deg"])), row["case"])
+        by.setdefault(key, []).append((float(row["pushes[0].time"]), impulse(row)))
+    directions = sorted({d for d, _ in by})
+    header = [
+        "direction (deg)",
+        *(f"{c} (N s)" for c in PUSH_MAP_CASES),
+        "stepping >= 1.5x stabilizer",
+    ]
+    rows = []
+    for d in directions:
+        cells = [str(d)]
+        for case in PUSH_MAP_CASES:
+            values = [v for _, v in by.get((d, case), [])]
+            if not values:
+                cells.append("-")
+                continue
+            ordered = sorted(values)
+            median = (
+                ordered[len(ordered) // 2]
+                if len(ordered) % 2
+                else 0.5 * (ordered[len(ordered) // 2 - 1] + ordered[len(ordered) // 2])
+            )
+            cells.append(f"{median:.1f} [{ordered[0]:.0f}-{ordered[-1]:.0f}]")
+        base = dict(by.get((d, "stabilizer"), []))
+        stepping = dict(by.get((d, "stepping"), []))
+        wins = sum(
+            stepping[t] >= 1.5 * base[t] and stepping[t] > 0.0
+            for t in stepping
+            if t in base
+        )
+        cells.append(f"{wins} of {len(stepping)}")
+        rows.append(cells)
+    return _table(header, rows)
+
+
 def _percentile(values, q):
     ordered = sorted(values)
     position = q * (len(ordered) - 1)
@@ -979,6 +1114,7 @@ BLOCKS = {
     "humanoid-walks": (block_humanoid_walks, None),
     "figure-humanoid-walk": (None, ("walk-humanoid", "walk.png", "humanoid-walk.png")),
     "push-walk": (block_push_walk, None),
+    "stepping": (block_stepping, None),
     "figure-push-walk": (None, ("push-on", "walk.png", "humanoid-push-walk.png")),
     "humanoid-static": (block_humanoid_static, None),
     "figure-balance-hip": (
@@ -1008,6 +1144,8 @@ BLOCKS = {
         None,
         ("study-push-recovery", "margins.png", "push-recovery-margins.png"),
     ),
+    "push-map": (block_push_map, None),
+    "figure-push-map": (None, ("study-push-map", "push_map.png", "push-map.png")),
     "monte-carlo": (block_monte_carlo, None),
     "figure-monte-carlo": (
         None,

@@ -133,6 +133,10 @@ class BalanceOptions(HumanoidLoopOptions):
         that is not forward within the sole (a reference the ZMP cannot
         reach)."""
         super().check(fail)
+        if self.step_adjustment:
+            # Recovery steps from standing are not built yet (a plan to add
+            # steps to); say so rather than ignore the switch.
+            fail("step_adjustment", "a balance test takes no recovery steps yet")
         if self.excite not in EXCITED_JOINT:
             names = "', '".join(EXCITED_JOINT)
             fail("excite", f"must be '{names}', got '{self.excite}'")

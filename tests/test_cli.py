@@ -99,6 +99,15 @@ def test_pattern_writes_csv_metrics_and_plot(tmp_path, capsys):
         ),
         (["pattern", "kim-three-steps"], "--method"),
         (["walkabout"], "invalid choice"),
+        (["walk", "--step-adjustment", "maybe"], "--step-adjustment"),
+        (
+            ["walk", "--step-adjustment", "on", "--generator", "convolution-online"],
+            "field 'step_adjustment': needs an offline generator",
+        ),
+        (
+            ["balance", "--excite", "none", "--step-adjustment", "on"],
+            "field 'step_adjustment': a balance test takes no recovery steps yet",
+        ),
     ],
 )
 def test_bad_input_is_one_line_exit_2(args, needle, tmp_path):

@@ -27,6 +27,6 @@ margin:
   parameter: pushes[0].force
   low: 0.0
   high: 400.0
-  tolerance: 20.0
+  tolerance: 25.0
 plots:
   margin: pushes[0].direction_deg
