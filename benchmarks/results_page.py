@@ -49,6 +49,7 @@ import concurrent.futures
 import csv
 import dataclasses
 import json
+import math
 import os
 import re
 import shutil
@@ -76,6 +77,7 @@ PARTS = (
     "jvrc1-margins",
     "push-recovery",
     "push-map",
+    "push-map-seeds",
     "monte-carlo",
     "scaling",
 )
@@ -84,6 +86,7 @@ STUDY_PARTS = (
     "jvrc1-margins",
     "push-recovery",
     "push-map",
+    "push-map-seeds",
     "monte-carlo",
     "scaling",
 )
@@ -265,6 +268,7 @@ def all_runs() -> dict:
             )
         )
     runs.append(Run("robot-humanoid", "jvrc1", ["robot", "humanoid"]))
+    runs.append(Run("robot-humanoid-limits", "push-map", ["robot", "humanoid"]))
     runs.append(Run("robot-jvrc1", "jvrc1", ["robot", "jvrc1"]))
     for label in JVRC1_WALKS:
         flags = WALK_VARIANTS[label]
@@ -364,6 +368,7 @@ def all_studies() -> dict:
         Study("study-payload-margin-jvrc1", "jvrc1-margins", JVRC1_PAYLOAD_STUDY),
         Study("study-push-recovery", "push-recovery", "push-recovery"),
         Study("study-push-map", "push-map", "push-map"),
+        Study("study-push-map-seeds", "push-map-seeds", "push-map-seeds"),
         Study("study-noise-monte-carlo", "monte-carlo", "noise-monte-carlo"),
         Study("study-walk-scaling-1", "scaling", "walk-scaling", workers=1),
         Study("study-walk-scaling-2", "scaling", "walk-scaling", workers=2),
@@ -974,11 +979,31 @@ def block_push_recovery(r: Results) -> str:
 PUSH_MAP_CASES = ("no-stabilizer", "stabilizer", "stepping")
 
 
+def _capture_limits(r: Results, name) -> dict:
+    """(steps label, direction) -> N s, from ``zmpwalk robot``'s report."""
+    text = (r.folder(name) / "report.txt").read_text()
+    pattern = (
+        r"capture limit (standing|1-step) (forward|backward|lateral)\s+([\d.]+) N s"
+    )
+    return {(a, b): float(v) for a, b, v in re.findall(pattern, text)}
+
+
+def _theory(limits, steps, degrees):
+    """N s, the rectangle-support limit along ``degrees`` (push_map_plot)."""
+    heading = math.radians(degrees)
+    c, s = math.cos(heading), abs(math.sin(heading))
+    along = limits[(steps, "forward" if c >= 0 else "backward")]
+    lateral = limits[("standing", "lateral")]
+    return min(along / max(abs(c), 1e-9), lateral / max(s, 1e-9))
+
+
 def block_push_map(r: Results) -> str:
-    """Per direction, each controller's largest surviving impulse over the
-    six push times (median, [least, largest]), and at how many of them
-    stepping survives 1.5x the stabilizer's without steps."""
+    """Per direction, the LIPM's limits (standing, one step), each
+    controller's largest surviving impulse over the six push times
+    (median, [least, largest]), and at how many of them stepping survives
+    1.5x the stabilizer's without steps."""
     margins = r.table("study-push-map", "margins.csv")
+    limits = _capture_limits(r, "robot-humanoid-limits")
     duration = 0.1  # s, the study's push
 
     def impulse(row):
@@ -991,12 +1016,15 @@ def block_push_map(r: Results) -> str:
     directions = sorted({d for d, _ in by})
     header = [
         "direction (deg)",
+        "theory standing (N s)",
+        "theory one step (N s)",
         *(f"{c} (N s)" for c in PUSH_MAP_CASES),
         "stepping >= 1.5x stabilizer",
     ]
     rows = []
     for d in directions:
         cells = [str(d)]
+        cells += [f"{_theory(limits, n, d):.1f}" for n in ("standing", "1-step")]
         for case in PUSH_MAP_CASES:
             values = [v for _, v in by.get((d, case), [])]
             if not values:
@@ -1017,6 +1045,35 @@ def block_push_map(r: Results) -> str:
             if t in base
         )
         cells.append(f"{wins} of {len(stepping)}")
+        rows.append(cells)
+    return _table(header, rows)
+
+
+def block_push_map_seeds(r: Results) -> str:
+    """Per direction and push time, each controller's largest surviving
+    impulse over the noise seeds: median [least-largest]."""
+    margins = r.table("study-push-map-seeds", "margins.csv")
+    by = {}
+    for row in margins:
+        key = (
+            round(float(row["pushes[0].direction_deg"])),
+            round(float(row["pushes[0].time"]), 2),
+            row["case"],
+        )
+        by.setdefault(key, []).append(float(row["margin"] or 0.0) * 0.1)
+    header = ["direction (deg)", "push at (s)", *(f"{c} (N s)" for c in PUSH_MAP_CASES)]
+    rows = []
+    for d, t in sorted({(d, t) for d, t, _ in by}):
+        cells = [str(d), f"{t:.2f}"]
+        for case in PUSH_MAP_CASES:
+            values = sorted(by.get((d, t, case), []))
+            if not values:
+                cells.append("-")
+                continue
+            median = values[len(values) // 2]
+            cells.append(
+                f"{median:.1f} [{values[0]:.1f}-{values[-1]:.1f}] ({len(values)} seeds)"
+            )
         rows.append(cells)
     return _table(header, rows)
 
@@ -1145,6 +1202,7 @@ BLOCKS = {
         ("study-push-recovery", "margins.png", "push-recovery-margins.png"),
     ),
     "push-map": (block_push_map, None),
+    "push-map-seeds": (block_push_map_seeds, None),
     "figure-push-map": (None, ("study-push-map", "push_map.png", "push-map.png")),
     "monte-carlo": (block_monte_carlo, None),
     "figure-monte-carlo": (

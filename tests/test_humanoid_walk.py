@@ -257,3 +257,33 @@ def test_the_stabilizer_does_not_make_a_push_worse():
     }
     assert not runs[True]["fell"] and runs[True]["steps_completed"] == 11
     assert runs[False]["fell"]
+
+
+@pytest.mark.slow
+def test_step_adjustment_steps_on_a_push_and_leaves_a_walk_alone():
+    """Online step adjustment on the default walk. Unpushed, it never
+    engages: the log is the one with it off, sample for sample. Pushed
+    toward the swing side with 150 N for 0.1 s at 8.5 s (15 N s, the left
+    foot standing, -y the swing side), it moves a landing outward by more
+    than 5 cm, completes every step and ends with its CoM within 15 cm of
+    the unpushed walk's."""
+    from zmpwalk.systems.disturbance.push import Push
+
+    scenario = load_scenario("kaynov-ten-steps")
+
+    def walk(on, pushes=()):
+        options = HumanoidWalkOptions(
+            step_adjustment=on, pushes=list(pushes), record=False, quiet=True
+        )
+        return simulate_humanoid_walk(scenario, options)
+
+    off, on = walk(False), walk(True)
+    for name in ("com_x", "com_y", "zmp_meas_x", "zmp_meas_y", "trunk_pitch"):
+        np.testing.assert_array_equal(on.columns[name], off.columns[name])
+    assert on.metrics["max_step_adjustment_m"] == 0.0
+    pushed = walk(True, [Push(time=8.5, fy=-150.0, duration=0.1)])
+    m, c = pushed.metrics, pushed.columns
+    assert not m["fell"] and m["steps_completed"] == 11
+    assert np.min(c["step_landing_y"]) < -0.05
+    end = np.array([off.columns["com_x"][-1], off.columns["com_y"][-1]])
+    assert np.hypot(c["com_x"][-1] - end[0], c["com_y"][-1] - end[1]) < 0.15

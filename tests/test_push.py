@@ -116,3 +116,13 @@ def test_push_body_pose_is_irrelevant_to_the_impulse():
     simulator.AdvanceTo(0.2)
     v = body.EvalSpatialVelocityInWorld(context).translational()
     np.testing.assert_allclose(v, [2.0 * 0.1 / MASS, 0.0, 0.0], atol=1e-9)
+
+
+def test_polar_push_is_its_force_along_its_heading():
+    """force along direction_deg adds to (fx, fy): 100 N at 135 deg is
+    (-70.7, 70.7) N, and its impulse is the magnitude times the duration."""
+    push = Push(time=1.0, force=100.0, direction_deg=135.0, duration=0.1)
+    np.testing.assert_allclose(push.force_xy(), [-70.7107, 70.7107], atol=1e-4)
+    assert push.impulse == pytest.approx(10.0)
+    both = Push(fx=10.0, force=10.0, direction_deg=90.0)
+    np.testing.assert_allclose(both.force_xy(), [10.0, 10.0], atol=1e-12)

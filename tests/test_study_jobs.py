@@ -47,6 +47,15 @@ def test_survived_needs_every_planned_step():
     assert survived("ok", {"fell": False})
 
 
+def test_survived_with_a_final_tolerance_needs_the_walk_to_end_near_its_plan():
+    """With a final_tolerance, a walk that ends farther from its plan's
+    final CoM does not survive though it stood; nearer does."""
+    done = {"steps_planned": 4, "steps_completed": 4}
+    assert survived("ok", {**done, "final_com_error_m": 0.1}, 0.15)
+    assert not survived("ok", {**done, "final_com_error_m": 0.2}, 0.15)
+    assert survived("ok", {**done, "final_com_error_m": 0.2})
+
+
 def test_a_fall_is_an_outcome():
     """Without the stabilizer a 40 cm forward trunk CoM offset topples the
     robot while it still stands: the task returns ``fell`` with the metrics

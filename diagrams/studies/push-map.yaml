@@ -5,7 +5,7 @@
 # times over the third step's cycle: 0.7 s of single support on the left
 # foot, then 0.1 s of double support; the walk steps after 1 s of standing
 # plus the 4 s start-up), for three controllers: no stabilizer, the
-# stabilizer, and the stabilizer with online step adjustment. About 1000
+# stabilizer, and the stabilizer with online step adjustment. About 860
 # walks: the push map of docs/results.md, not a first example.
 job:
   command: walk

@@ -94,9 +94,7 @@ class AdjustedJointPattern(LeafSystem):
         state = context.get_discrete_state(self._state).get_value().copy()
         change = np.zeros(N_LEGS)
         if self._adjusting_port.Eval(context)[0] > 0.5:
-            # The requests read now are of the last tick (discrete updates
-            # at one instant see each other's previous state).
-            k = min(int(round(context.get_time() / self._period)) - 1, self._last)
+            k = min(int(round(context.get_time() / self._period)), self._last)
             planned = self._planned_q[k]
             guess = planned.copy()
             guess[self._legs] += state[:N_LEGS]
@@ -109,8 +107,7 @@ class AdjustedJointPattern(LeafSystem):
                     self._com_port.Eval(context)[None], feet, 1e-6, guess[None], 1e-8
                 )[0]
                 change = q[self._legs] - planned[self._legs]
-            except (RuntimeError, ValueError) as e:  # out of reach: hold
-                print("IK", context.get_time(), e)
+            except (RuntimeError, ValueError):  # out of reach: hold
                 change = state[:N_LEGS]
         state[N_LEGS : 2 * N_LEGS] = (change - state[:N_LEGS]) / self._period
         state[:N_LEGS] = change

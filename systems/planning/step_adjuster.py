@@ -126,7 +126,7 @@ class StepAdjuster(LeafSystem):
     ):
         super().__init__()
         self._touchdown_force = touchdown_force
-        self._schedule, self._phases = schedule, schedule.phases
+        self._phases = schedule.phases
         self._omega, self._bounds, self._params = omega, bounds, params
         self._period, self._start_time = period, start_time
         self._zmp, self._com = plan["zmp"], plan["com"]
@@ -141,8 +141,7 @@ class StepAdjuster(LeafSystem):
         self._com_decay = np.exp(-omega * period)
         # [dc, dxi, dp, rest right, rest left, swing p, v, a, landing] (2
         # each), engaged (x, y), the swing foot's state, the sample they are
-        # of: an output reads the plan at that sample, so outputs read
-        # between a tick's updates match.
+        # of (whose phase says which foot the swing offset is of).
         self._state = self.DeclareDiscreteState(22)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._Update)
         self._dcm_port = self.DeclareVectorInputPort("dcm_estimate", 2)
@@ -191,9 +190,12 @@ class StepAdjuster(LeafSystem):
 
     # Outputs -------------------------------------------------------------
     def _sample(self, context):
-        """(the sample index the state is of, the state)."""
-        s = context.get_discrete_state(self._state).get_value()
-        return int(s[21]), s
+        """(the plan's sample now, the state). Between a tick's updates the
+        state is the last tick's: the plan now plus the last offsets, as
+        continuous as the offsets are, and exactly the plan when they are
+        zero."""
+        k = min(int(round(context.get_time() / self._period)), self._last)
+        return k, context.get_discrete_state(self._state).get_value()
 
     def _CalcZmp(self, context, output):
         k, s = self._sample(context)
@@ -205,9 +207,10 @@ class StepAdjuster(LeafSystem):
         com[:2] += s[0:2]
         output.SetFromVector(com)
 
-    def _foot_offsets(self, k, s):
+    def _foot_offsets(self, s):
+        """Each foot's offset, the swing foot's in the state's phase."""
         offsets = s[6:10].reshape(2, 2).copy()
-        phase = self._phases[self._phase_of[k]]
+        phase = self._phases[self._phase_of[int(s[21])]]
         if phase.kind == SINGLE:
             offsets[SIDES.index(phase.swing)] = s[10:12]
         return offsets
@@ -216,14 +219,14 @@ class StepAdjuster(LeafSystem):
         def calc(context, output):
             k, s = self._sample(context)
             foot = self._feet[k, i].copy()
-            foot[:2] += self._foot_offsets(k, s)[i]
+            foot[:2] += self._foot_offsets(s)[i]
             output.SetFromVector(foot)
 
         return calc
 
     def _CalcFootholds(self, context, output):
         k, s = self._sample(context)
-        output.SetFromVector((self._feet[k, :, :2] + self._foot_offsets(k, s)).ravel())
+        output.SetFromVector((self._feet[k, :, :2] + self._foot_offsets(s)).ravel())
 
     def _CalcAdjusting(self, context, output):
         _, s = self._sample(context)
@@ -259,10 +262,10 @@ class StepAdjuster(LeafSystem):
         phase = self._phases[i]
         if i != i_before:
             before = self._phases[i_before]
-            if before.kind == SINGLE:  # touchdown: the next step goes home
+            if before.kind == SINGLE:  # touchdown: the next step heads home
                 rest[SIDES.index(before.swing)] = landing
                 swing[:] = 0.0
-                landing[:] = 0.0
+                landing *= self._params.home_share
                 s[20] = 0.0
             if phase.kind == SINGLE:  # lift-off
                 swing[0] = rest[SIDES.index(phase.swing)]
@@ -306,17 +309,23 @@ class StepAdjuster(LeafSystem):
     def _plan_segments(self, i, t, rest, landing):
         """The ZMP offset of the adjusted plan from ``t`` (in phase ``i``) to
         PLAN_HORIZON on, as (duration, p0, p1) segments: the feet where they
-        rest, the next step at ``landing``, the steps after it home."""
+        rest, the next step at ``landing``, each step after it at
+        ``home_share`` of the one before (home geometrically)."""
         phases, offsets = self._phases, rest.copy()
         current = i if phases[i].kind == SINGLE else self._next_step(i, t)
         now = self._zmp_offset(i, t, offsets)
         segments = [(phases[i].t_end - t, now, self._ends[i][1] @ offsets)]
+        offset = landing.copy()  # of the next step to land
         for n in range(i + 1, len(phases)):
             if phases[n].t_start > t + PLAN_HORIZON:
                 break
-            if phases[n - 1].kind == SINGLE:
-                side = SIDES.index(phases[n - 1].swing)
-                offsets[side] = landing if n - 1 == current else 0.0
+            if (
+                phases[n - 1].kind == SINGLE
+                and current is not None
+                and n - 1 >= current
+            ):
+                offsets[SIDES.index(phases[n - 1].swing)] = offset
+                offset = offset * self._params.home_share
             w0, w1 = self._ends[n]
             segments.append((phases[n].duration, w0 @ offsets, w1 @ offsets))
         return segments

@@ -16,6 +16,10 @@ class StepAdjustmentParams:
             step. Above it the axis engages; it disengages below half of it.
         freeze_time: s, before touchdown: the landing no longer moves, and
             the swing foot's offset has reached it.
+        home_share: the share of a landing's offset the next step keeps
+            (in [0, 1)): the plan goes home geometrically, translated while
+            it does, so a robot behind its plan is not asked to catch up in
+            one step.
         max_stance_width: m, the widest lateral distance between the soles'
             origins a step may make; None: the foot separation and 40 % of
             the robot's max_step_length.
@@ -27,6 +31,7 @@ class StepAdjustmentParams:
 
     deadband: float = 0.03
     freeze_time: float = 0.1
+    home_share: float = 0.7
     max_stance_width: float | None = None
     max_reach: float | None = None
 
@@ -34,6 +39,8 @@ class StepAdjustmentParams:
         for name in ("deadband", "freeze_time"):
             if not getattr(self, name) >= 0.0:
                 fail(name, f"must be >= 0, got {getattr(self, name)}")
+        if not 0.0 <= self.home_share < 1.0:
+            fail("home_share", f"must be in [0, 1), got {self.home_share}")
         for name in ("max_stance_width", "max_reach"):
             value = getattr(self, name)
             if value is not None and not value > 0.0:
