@@ -1,7 +1,7 @@
 # The push map's check over noise seeds: four directions (forward, left,
 # backward, right) at two push times (early and late in the left foot's
 # single support), each controller, sensor noise seeds 0, 1 and 2; the same
-# walk, push and search as push-map.
+# walk and push as push-map, a coarser search (5 N s).
 job:
   command: walk
   final_tolerance: 0.15
@@ -23,6 +23,6 @@ margin:
   parameter: pushes[0].force
   low: 0.0
   high: 400.0
-  tolerance: 25.0
+  tolerance: 50.0
 plots:
   margin: pushes[0].direction_deg

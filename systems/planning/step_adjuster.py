@@ -30,12 +30,21 @@ p + dp, and each foot's offset from its planned place. Each tick
 4. dxi is recomputed, and the CoM request follows it, dc' = -w (dc - dxi),
    continuous however the landing moves.
 
-Timing and the number of steps are the plan's, so the contact schedule, the
-log's phase, ``steps_completed`` and the run's end stay valid. A plan moved
-by a constant is the planned one translated, so the multibody correction,
-the foot shares and the compliance feed-forward hold for it; during an
-adjustment they are the plan's, off by what the change of the feet's
-relative placement changes (``AdjustedJointPattern`` re-solves the IK).
+What is planned offline, after a re-plan:
+
+- the contact schedule, the log's ``phase``, ``steps_completed`` and the
+  run's end: the plan's timing and number of steps are kept, so they hold;
+- the multibody correction of the ZMP reference, the planned foot shares
+  and the compliance feed-forward: a plan moved by a constant is the
+  planned one translated, for which they hold as planned; the adjuster's
+  plan is translated step by step (``home_share``), so they are off only
+  by the change of the feet's relative placement, and are kept, not
+  recomputed;
+- the joint references: ``AdjustedJointPattern`` re-solves the whole-body
+  IK for the adjusted CoM and feet and adds the change to the planned
+  references (the feed-forward stays on);
+- the IMU's planned acceleration (taken out of the accelerometer): the
+  plan's, without the deviation's own, dc'' = w^2 (dc - dp).
 """
 
 import numpy as np
