@@ -1036,7 +1036,7 @@ def block_push_map(r: Results) -> str:
                 if len(ordered) % 2
                 else 0.5 * (ordered[len(ordered) // 2 - 1] + ordered[len(ordered) // 2])
             )
-            cells.append(f"{median:.1f} [{ordered[0]:.0f}-{ordered[-1]:.0f}]")
+            cells.append(f"{median:.1f} [{ordered[0]:.1f}-{ordered[-1]:.1f}]")
         base = dict(by.get((d, "stabilizer"), []))
         stepping = dict(by.get((d, "stepping"), []))
         wins = sum(
