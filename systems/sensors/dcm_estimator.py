@@ -2,17 +2,19 @@
 the leg encoders, the IMU's trunk attitude and the F/T sensors' ZMP and
 foot forces.
 
-1. **Kinematic CoM.** With the loaded feet flat where the plan put them,
-   the nominal model's CoM relative to each sole follows from the leg
-   angles in the pelvis frame (the pelvis level) turned by the IMU's trunk
-   roll and pitch R:
+1. **Kinematic CoM.** With the loaded feet flat, the nominal model's CoM
+   relative to each sole follows from the leg angles in the pelvis frame
+   (the pelvis level) turned by the IMU's trunk roll and pitch R:
 
        p_WCom,kin = sum_s w_s (p_WSole,s + R (c_P - p_PSole,s)),
 
    w_s the share of foot s in the measured normal force (feet above
-   LOADED_FOOT_FORCE count). It misses what the nominal model doesn't
-   know (a trunk CoM offset, a payload), which a walk would read as a
-   push that never ends.
+   LOADED_FOOT_FORCE count). The soles p_WSole,s come from legged
+   odometry (``kinematic_com``): the foot loaded longest anchors, the
+   other is placed from it by the same kinematics, and the plan's
+   footholds pull the anchor back slowly. It misses what the nominal model
+   doesn't know (a trunk CoM offset, a payload), which a walk would read
+   as a push that never ends.
 2. **LIPM Kalman filter** per horizontal axis (Kajita et al. 2010; the DCM
    bias of mc_rtc's LIPM stabilizer): state s = [x, x', b] with x the CoM,
    b the kinematic CoM's bias (x = x_kin + b, a random walk), input the
