@@ -13,7 +13,6 @@ from zmpwalk.models.robot_file import SIDES
 from zmpwalk.systems.kinematics.adjusted_joints import AdjustedJointPattern
 from zmpwalk.systems.planning.step_adjuster import StepAdjuster
 from zmpwalk.systems.planning.step_limits import StepBounds
-from zmpwalk.systems.planning.zmp_reference import ZmpReference
 from zmpwalk.systems.sensors.dcm_estimator import ESTIMATE_FIELDS
 
 # The share of the weight on a swing foot that makes it down early.
@@ -50,7 +49,7 @@ def AddStepAdjustment(builder, options, pattern, ik, figures, planned_state, per
         stand_lateral=0.5 * (separation + feet.width) - margin,
     )
     plan = dict(
-        zmp=ZmpReference(pattern.schedule).Evaluate(pattern.t),
+        zmp=pattern.com_pattern.zmp_ref,
         com=pattern.p_WCom(),
         com_v=pattern.com_pattern.com_v,
         feet=pattern.feet,

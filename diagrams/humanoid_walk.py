@@ -248,12 +248,6 @@ def MakeHumanoidWalkDiagram(
     zmp_ref, schedule, com_port, desired_state, pattern, ik = _AddWalkPattern(
         builder, scenario, options, robot, q0, X_WPelvis0
     )
-    # Where the feet are (the DCM estimator's footholds): the planned ones.
-    feet_xy = np.hstack([pattern.feet[side][:, :2] for side in SIDES])
-    footholds = builder.AddNamedSystem(
-        "footholds",
-        TrajectorySource(PiecewisePolynomial.FirstOrderHold(pattern.t, feet_xy.T)),
-    ).get_output_port()
     adjuster = None
     if options.step_adjustment:
         adjuster, joints = AddStepAdjustment(
@@ -265,6 +259,13 @@ def MakeHumanoidWalkDiagram(
         )
         desired_state = joints.get_desired_state_output_port()
         footholds = adjuster.get_footholds_output_port()
+    else:
+        # Where the feet are (the DCM estimator's footholds): the planned ones.
+        feet_xy = np.hstack([pattern.feet[side][:, :2] for side in SIDES])
+        footholds = builder.AddNamedSystem(
+            "footholds",
+            TrajectorySource(PiecewisePolynomial.FirstOrderHold(pattern.t, feet_xy.T)),
+        ).get_output_port()
     imu_acceleration = builder.AddNamedSystem(
         "imu_planned_acceleration_pattern",
         TrajectorySource(

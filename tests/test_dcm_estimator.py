@@ -103,13 +103,10 @@ def test_filter_learns_a_bias_it_starts_without():
     assert abs(np.mean(bias[t < 2.0]) - 0.02) > 3e-3
 
 
-def test_system_estimates_a_standing_robots_com_offset(humanoid):
-    """The DcmEstimator standing in the walking posture, both feet loaded,
-    the ZMP measured 1 cm ahead of the kinematic CoM (a CoM the model puts
-    1 cm too far back): the filter starts at rest there, the CoM estimate
-    at the ZMP and the bias 1 cm, and they stay so; the velocity and the
-    DCM settle; the kinematic CoM stays at 0."""
-    _, figures = humanoid
+def _standing_estimate(figures, footholds, zmp, seconds):
+    """The DcmEstimator's estimate (ESTIMATE_FIELDS -> value) after
+    ``seconds`` in the walking posture, both feet loaded (290 N right, 280
+    N left), the plan's ``footholds`` and the measured ``zmp`` held."""
     builder = DiagramBuilder()
     estimator = builder.AddSystem(
         DcmEstimator("humanoid", 0.814, 9.81, period=PERIOD, offset=0.0)
@@ -118,17 +115,28 @@ def test_system_estimates_a_standing_robots_com_offset(humanoid):
         "leg_angles": figures.q_legs,
         "trunk_roll_pitch": [0.0, 0.0],
         "foot_normal_forces": [290.0, 280.0],
-        "footholds": [0.0, -0.095, 0.0, 0.095],
-        "zmp_measured": [0.01, 0.0],
+        "footholds": footholds,
+        "zmp_measured": zmp,
     }
     for name, value in inputs.items():
         source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
         builder.Connect(source.get_output_port(), estimator.GetInputPort(name))
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    simulator.AdvanceTo(5.0)
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(seconds)
     context = estimator.GetMyContextFromRoot(simulator.get_context())
-    out = dict(zip(ESTIMATE_FIELDS, estimator.get_estimate_output_port().Eval(context)))
+    return dict(
+        zip(ESTIMATE_FIELDS, estimator.get_estimate_output_port().Eval(context))
+    )
+
+
+def test_system_estimates_a_standing_robots_com_offset(humanoid):
+    """The DcmEstimator standing in the walking posture, both feet loaded,
+    the ZMP measured 1 cm ahead of the kinematic CoM (a CoM the model puts
+    1 cm too far back): the filter starts at rest there, the CoM estimate
+    at the ZMP and the bias 1 cm, and they stay so; the velocity and the
+    DCM settle; the kinematic CoM stays at 0."""
+    _, figures = humanoid
+    out = _standing_estimate(figures, [0.0, -0.095, 0.0, 0.095], [0.01, 0.0], 5.0)
     assert out["kinematic_com_x"] == pytest.approx(0.0, abs=1e-9)
     assert out["kinematic_com_y"] == pytest.approx(0.0, abs=1e-9)
     assert out["com_x"] == pytest.approx(0.01, abs=5e-4)
@@ -151,23 +159,6 @@ def test_odometry_places_a_foot_the_plan_has_wrong(humanoid):
     CoM stays above the feet (x = 0); read from the plan's footholds it
     would be 2.5 cm ahead (the left's share of 5 cm)."""
     _, figures = humanoid
-    builder = DiagramBuilder()
-    estimator = builder.AddSystem(
-        DcmEstimator("humanoid", 0.814, 9.81, period=PERIOD, offset=0.0)
-    )
-    inputs = {
-        "leg_angles": figures.q_legs,
-        "trunk_roll_pitch": [0.0, 0.0],
-        "foot_normal_forces": [290.0, 280.0],
-        "footholds": [0.0, -0.095, 0.05, 0.095],
-        "zmp_measured": [0.0, 0.0],
-    }
-    for name, value in inputs.items():
-        source = builder.AddSystem(ConstantVectorSource(np.asarray(value, float)))
-        builder.Connect(source.get_output_port(), estimator.GetInputPort(name))
-    simulator = Simulator(builder.Build())
-    simulator.AdvanceTo(1.0)
-    context = estimator.GetMyContextFromRoot(simulator.get_context())
-    out = dict(zip(ESTIMATE_FIELDS, estimator.get_estimate_output_port().Eval(context)))
+    out = _standing_estimate(figures, [0.0, -0.095, 0.05, 0.095], [0.0, 0.0], 1.0)
     assert out["kinematic_com_x"] == pytest.approx(0.0, abs=1e-6)
     assert out["kinematic_com_y"] == pytest.approx(0.0, abs=1e-6)

@@ -9,7 +9,6 @@ deviation dxi, dc, dp be planned on its own and added to the plan.
   form below), chained over segments; ``bounded_dcm`` the same backward,
   the DCM now that ends at a given one (the plan's DCM, which stays
   bounded: xi(t) = w int_t^inf e^{-w(s-t)} p(s) ds).
-* ``lipm_tick``: xi and c after one period with the ZMP held.
 * ``retarget_quintic``: the swing foot's offset re-planned C2 to a new
   landing point.
 
@@ -55,15 +54,6 @@ def bounded_dcm(segments, omega, xi_end):
     return xi
 
 
-def lipm_tick(c, xi, p, omega, period):
-    """(c, xi) (m) one ``period`` (s) later with the ZMP held at p: the exact
-    solution c = p + A e^{wt} + B e^{-wt}, xi = p + 2 A e^{wt}."""
-    growth = math.exp(omega * period)
-    a = 0.5 * (xi - p)
-    b = c - p - a
-    return p + a * growth + b / growth, p + 2.0 * a * growth
-
-
 def retarget_quintic(p, v, a, goal, remaining, period):
     """(p, v, a) one ``period`` (s) along the quintic from the state p, v, a
     (m, m/s, m/s^2, per axis) that reaches ``goal`` at rest (zero velocity
@@ -85,14 +75,3 @@ def retarget_quintic(p, v, a, goal, remaining, period):
     v_next = v + a * h + 3.0 * c3 * h * h + 4.0 * c4 * h**3 + 5.0 * c5 * h**4
     a_next = a + 6.0 * c3 * h + 12.0 * c4 * h * h + 20.0 * c5 * h**3
     return p_next, v_next, a_next
-
-
-def soft_deadband(error, estimate, deadband):
-    """``estimate`` moved toward ``error`` until they differ by at most
-    ``deadband`` (m, Euclidean): continuous in the error, and still inside
-    the band."""
-    residual = error - estimate
-    norm = float(np.hypot(*residual))
-    if norm <= deadband:
-        return estimate
-    return estimate + residual * (1.0 - deadband / norm)

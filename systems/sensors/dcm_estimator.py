@@ -189,8 +189,8 @@ class DcmEstimator(LeafSystem):
         super().__init__()
         self._kinematics = KinematicCom(robot)
         self._omega = math.sqrt(gravity / com_height)
-        A, B, C, K = DesignDcmFilter(self._omega, period, params)
         params = params or DcmEstimatorParams()
+        A, B, C, K = DesignDcmFilter(self._omega, period, params)
         self._foothold_pull = min(period / params.foothold_time_constant, 1.0)
         self._A, self._B, self._C, self._K = A, B, C, K
         self._legs = self.DeclareVectorInputPort("leg_angles", 12)
